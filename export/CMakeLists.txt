@@ -1,0 +1,13 @@
+# File output and the `shotpaint` command line. (B-rep export with OpenCASCADE
+# arrives with the multi-shot molding work; it will live here in its own
+# translation units.)
+add_executable(shotpaint
+  cli/main.cpp
+  cli/cli_support.cpp
+  cli/demo_command.cpp
+  cli/info_command.cpp
+  cli/paint_command.cpp
+)
+target_include_directories(shotpaint PRIVATE cli)
+target_link_libraries(shotpaint PRIVATE shotpaint_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS shotpaint RUNTIME DESTINATION bin)

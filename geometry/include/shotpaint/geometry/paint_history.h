@@ -1,0 +1,39 @@
+// Undo and redo for painting. One step (a stroke, a fill) is the list of
+// primitive forest edits it made; undo inverts them in reverse order and redo
+// replays them, which restores the forest bit for bit. Steps store deltas,
+// never copies of the mesh.
+#pragma once
+
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+#include "shotpaint/geometry/subdivision_forest.h"
+
+namespace shotpaint {
+
+class PaintHistory {
+ public:
+  // Keeps at most max_steps undoable steps (the oldest are dropped).
+  explicit PaintHistory(std::size_t max_steps = 500) : max_steps_(max_steps) {}
+
+  // Starts recording into a fresh step; the returned log is what the forest
+  // must be attached to. Starting a step discards the redo side.
+  std::vector<ForestEdit>& begin_step();
+  // Ends the step; a step without edits is dropped. Returns whether it was kept.
+  bool commit_step();
+
+  bool undo(SubdivisionForest& forest);
+  bool redo(SubdivisionForest& forest);
+  std::size_t undo_count() const { return cursor_; }
+  std::size_t redo_count() const { return steps_.size() - cursor_; }
+  std::size_t memory_bytes() const;
+
+ private:
+  std::size_t max_steps_;
+  std::deque<std::vector<ForestEdit>> steps_;
+  std::size_t cursor_ = 0;  // steps_[0, cursor_) can be undone
+  std::vector<ForestEdit> recording_;
+};
+
+}  // namespace shotpaint

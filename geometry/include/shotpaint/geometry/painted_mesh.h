@@ -1,0 +1,97 @@
+// A mesh being painted: the base mesh, its bisection forest, a BVH for contact
+// queries, and the undo history. Strokes arrive sample by sample (from a file,
+// the mouse or a haptic loop); each sample refines its influence region,
+// paints, and merges back what the stroke has left behind.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint_history.h"
+#include "shotpaint/geometry/primitive_distance.h"
+#include "shotpaint/geometry/stroke_file.h"
+#include "shotpaint/geometry/subdivision_forest.h"
+#include "shotpaint/geometry/triangle_bvh.h"
+
+namespace shotpaint {
+
+struct BrushOptions {
+  double influence_factor = 3.0;  // R_inf = influence_factor * R_tool (paper: 3)
+  double edge_factor = 0.1;       // d' = edge_factor * R_tool (paper: 1/10)
+  // A sample touches the surface when its centre is within this fraction of
+  // R_tool of it.
+  double contact_factor = 0.5;
+  std::size_t undo_steps = 500;
+};
+
+struct SampleResult {
+  bool contact = false;
+  std::size_t leaves_added = 0;
+  std::size_t leaves_changed = 0;
+  std::size_t merges = 0;
+};
+
+class PaintedMesh {
+ public:
+  // Throws TopologyError for an empty mesh, InvalidInputError for bad options
+  // (factors must be positive; edge_factor below 1).
+  explicit PaintedMesh(TriangleMesh base, const BrushOptions& options = {});
+
+  const TriangleMesh& base() const { return *base_; }
+  const SubdivisionForest& forest() const { return forest_; }
+  // For loaders that rebuild a saved painting; clears the history.
+  SubdivisionForest& forest_for_loading();
+  const BrushOptions& options() const { return options_; }
+  double diagonal() const { return diagonal_; }
+
+  // A stroke is one undo step. Samples validate their radius (positive,
+  // finite, between 1e-6 and 10 times the part's diagonal) and material.
+  void begin_stroke();
+  SampleResult add_sample(const StrokeSample& sample);
+  // Merges what the stroke left behind and closes the undo step. Returns
+  // whether the stroke changed anything (and so became an undo step).
+  bool end_stroke();
+  bool stroke_open() const { return stroke_open_; }
+  // begin_stroke + every sample + end_stroke.
+  SampleResult paint_stroke(const Stroke& stroke);
+
+  bool undo();
+  bool redo();
+  const PaintHistory& history() const { return history_; }
+
+  // Area per material id over all leaves.
+  std::array<double, kMaterialCount> material_areas() const;
+  std::size_t memory_bytes() const;
+
+ private:
+  struct Contact {
+    StrokeSample sample;
+    SurfaceHit hit;
+    Vec3 force;
+  };
+  Vec3 surface_normal(const SurfaceHit& hit) const;
+  void validate(const StrokeSample& sample) const;
+  void queue_merge_candidates();
+  std::size_t merge_outside(const std::optional<Capsule>& keep);
+
+  std::unique_ptr<TriangleMesh> base_;  // stable address for the BVH
+  BrushOptions options_;
+  double diagonal_ = 0.0;
+  std::vector<Vec3> vertex_normals_;
+  TriangleBvh bvh_;
+  SubdivisionForest forest_;
+  PaintHistory history_;
+  bool stroke_open_ = false;
+  std::vector<ForestEdit>* stroke_log_ = nullptr;
+  std::size_t log_scanned_ = 0;
+  std::optional<Contact> previous_;
+  std::optional<Capsule> previous_influence_;
+  std::vector<NodeId> merge_candidates_;
+  std::vector<std::uint32_t> roots_scratch_;
+  std::vector<NodeId> leaves_scratch_;
+};
+
+}  // namespace shotpaint

@@ -1,0 +1,159 @@
+// The painted mesh's hierarchy: one binary tree per original ("base") triangle,
+// refined by conforming longest-edge bisection (Rivara), each leaf carrying a
+// material. Every bisection splits one edge at its midpoint together with the
+// triangle across that edge, so the leaf mesh never has T-junctions; children
+// are laid out as in PrusaSlicer's one-split triangles, so each tree can be
+// written as `slic3rpe:mmu_segmentation` without conversion.
+//
+// Only three primitive edits exist (bisect a pair, merge a pair, set a leaf's
+// material). Each can be logged and exactly inverted, which is what undo uses.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "shotpaint/geometry/triangle_mesh.h"
+
+namespace shotpaint {
+
+using NodeId = std::uint32_t;
+using VertexId = std::uint32_t;
+using Material = std::uint8_t;
+inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+inline constexpr std::uint8_t kLeaf = 3;          // ForestNode::split_vertex of a leaf
+inline constexpr Material kInternal = 0xFF;       // material field of an internal node
+inline constexpr Material kMaxMaterials = 64;     // ids 0..63 (PrusaSlicer reads up to 15)
+
+// One node of a bisection tree. Edge j of a node runs from v[j] to v[(j+1)%3].
+// An internal node with split_vertex s bisected the edge opposite v[s]; its
+// children are (v[s], v[s+1], M) and (M, v[s+2], v[s]).
+struct ForestNode {
+  std::array<VertexId, 3> v;
+  std::array<NodeId, 3> neighbor;  // leaves only: leaf across edge j, kNone on a border
+  NodeId parent;
+  NodeId first_child;              // the two children are first_child and first_child + 1
+  Material material;               // leaves only; kInternal otherwise
+  std::uint8_t split_vertex;       // kLeaf, or 0..2 for an internal node
+  std::uint8_t locked_edges;       // bit j: edge j lies on a non-manifold base edge, never split
+  std::uint8_t alive;
+  bool is_leaf() const { return split_vertex == kLeaf; }
+  bool operator==(const ForestNode&) const = default;
+};
+
+// One logged primitive edit, enough to replay or invert it exactly.
+struct ForestEdit {
+  enum class Kind : std::uint8_t { kBisect, kMerge, kSetMaterial };
+  Kind kind;
+  std::uint8_t appended = 0;    // kBisect: bit 0 vertex, bit 1 first block, bit 2 second block
+  std::uint8_t split_vertex = 0;  // kBisect/kMerge: split_vertex of `first`
+  Material old_material = 0;    // kSetMaterial
+  Material new_material = 0;    // kSetMaterial
+  NodeId first = kNone;         // kBisect/kMerge: the node whose edge is split; kSetMaterial: leaf
+  NodeId second = kNone;        // kBisect/kMerge: the node across that edge, or kNone
+};
+
+class SubdivisionForest {
+ public:
+  // Builds one root per base triangle, in the same order (root id == triangle
+  // index), with leaf neighbours from the base connectivity. Edges shared by
+  // more than two triangles are locked. Throws TopologyError on an empty mesh
+  // or an index out of range.
+  explicit SubdivisionForest(const TriangleMesh& base);
+
+  std::size_t base_triangle_count() const { return base_triangle_count_; }
+  std::size_t base_vertex_count() const { return base_vertex_count_; }
+  const ForestNode& node(NodeId id) const { return nodes_[id]; }
+  const Vec3& position(VertexId id) const { return positions_[id]; }
+  std::size_t node_capacity() const { return nodes_.size(); }
+  std::size_t vertex_capacity() const { return positions_.size(); }
+  std::size_t leaf_count() const { return leaf_count_; }
+  std::size_t live_vertex_count() const { return positions_.size() - free_vertices_.size(); }
+  // Bytes held by the hierarchy (nodes, vertices, free lists), for memory reports.
+  std::size_t memory_bytes() const;
+
+  // Index of the edge that bisection would split: the longest, ties broken by a
+  // total order on edges that both triangles sharing the edge agree on.
+  int longest_edge(NodeId id) const;
+  double longest_edge_length(NodeId id) const;
+  // Corner positions of a node.
+  std::array<Vec3, 3> corners(NodeId id) const;
+  // Unit normal of a node (all nodes of one tree share their base triangle's plane).
+  Vec3 normal(NodeId id) const;
+  double area(NodeId id) const;
+
+  // Bisects leaf `id` on its longest edge, first bisecting the triangles across
+  // (longest-edge propagation) so that the mesh stays conforming. Returns false,
+  // changing nothing further, when the chain reaches a locked edge.
+  bool refine_leaf(NodeId id);
+
+  // Merges the two children of `id` (and of its partner across the split edge)
+  // back into their parents when all of them are leaves of one material.
+  // Returns whether it merged.
+  bool try_merge(NodeId id);
+
+  // Sets a leaf's material; logs the edit when it changes anything.
+  void set_material(NodeId leaf, Material material);
+
+  // The leaf of tree `root` containing `point` (taken in the base triangle's plane).
+  NodeId locate_leaf(NodeId root, const Vec3& point) const;
+
+  // Edit log: while a log is attached every primitive edit is appended to it.
+  void attach_log(std::vector<ForestEdit>* log) { log_ = log; }
+  void apply(const ForestEdit& edit);          // redo one edit
+  void apply_inverse(const ForestEdit& edit);  // undo one edit
+
+  // Calls f(node id) for each leaf of the tree rooted at `root`, depth first,
+  // first child before second.
+  template <class F>
+  void for_each_leaf(NodeId root, F&& f) const {
+    std::vector<NodeId> stack{root};
+    while (!stack.empty()) {
+      NodeId id = stack.back();
+      stack.pop_back();
+      const ForestNode& n = nodes_[id];
+      if (n.is_leaf()) {
+        f(id);
+      } else {
+        stack.push_back(n.first_child + 1);
+        stack.push_back(n.first_child);
+      }
+    }
+  }
+
+  // Bisects `first` on edge opposite `split_vertex` together with `second`
+  // (kNone on a border). Preconditions: both are leaves sharing that edge, and
+  // it is the longest edge of both. Used by refine_leaf and by the 3MF reader.
+  void bisect_pair(NodeId first, NodeId second, int split_vertex);
+  // The leaf across the split edge's first half, whose parent is the partner.
+  NodeId partner_of(NodeId internal) const;
+
+  bool operator==(const SubdivisionForest& other) const;
+
+ private:
+  NodeId allocate_block(bool* appended);
+  void release_block(NodeId block, bool appended);
+  VertexId allocate_vertex(const Vec3& p, bool* appended);
+  void release_vertex(VertexId v, bool appended);
+  // Returns the `appended` flags of the allocations it made.
+  std::uint8_t bisect_unlogged(NodeId first, NodeId second, int split_vertex);
+  void merge_unlogged(NodeId first, NodeId second, std::uint8_t appended);
+  void init_child(NodeId child, NodeId parent, VertexId a, VertexId b, VertexId c,
+                  std::uint8_t locked_edges);
+  int edge_between(NodeId id, VertexId a, VertexId b) const;
+  void repoint_neighbor(NodeId leaf, VertexId a, VertexId b, NodeId value);
+  void log(const ForestEdit& edit) {
+    if (log_) log_->push_back(edit);
+  }
+
+  std::size_t base_triangle_count_ = 0;
+  std::size_t base_vertex_count_ = 0;
+  std::size_t leaf_count_ = 0;
+  std::vector<ForestNode> nodes_;
+  std::vector<Vec3> positions_;
+  std::vector<NodeId> free_blocks_;
+  std::vector<VertexId> free_vertices_;
+  std::vector<ForestEdit>* log_ = nullptr;
+};
+
+}  // namespace shotpaint

@@ -1,0 +1,46 @@
+// Bounding-volume hierarchy over a mesh's triangles: closest-point queries
+// (is a brush in contact, which triangle does it touch) and box overlap
+// queries (which triangles can a capsule reach). Built once; the mesh it was
+// built from must not move.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "shotpaint/geometry/triangle_mesh.h"
+
+namespace shotpaint {
+
+struct SurfaceHit {
+  std::uint32_t triangle = 0xFFFFFFFFu;  // 0xFFFFFFFF when nothing was within reach
+  Vec3 point = Vec3::Zero();
+  Vec3 barycentric = Vec3::Zero();
+  double distance = std::numeric_limits<double>::infinity();
+  bool found() const { return triangle != 0xFFFFFFFFu; }
+};
+
+class TriangleBvh {
+ public:
+  explicit TriangleBvh(const TriangleMesh& mesh);
+
+  // The closest point of the surface to p, among points closer than max_distance.
+  SurfaceHit closest_point(const Vec3& p,
+                           double max_distance = std::numeric_limits<double>::infinity()) const;
+  // Appends to `out` every triangle whose bounding box overlaps `box`.
+  void overlapping(const Box3& box, std::vector<std::uint32_t>& out) const;
+  std::size_t memory_bytes() const;
+
+ private:
+  struct Node {
+    Box3 box;
+    std::uint32_t first;  // leaf: first index into order_; inner: right child (left is next)
+    std::uint32_t count;  // leaf: triangle count; inner: 0
+  };
+  std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids);
+  const TriangleMesh& mesh_;
+  std::vector<Node> nodes_;
+  std::vector<std::uint32_t> order_;
+};
+
+}  // namespace shotpaint

@@ -1,0 +1,37 @@
+#include "shotpaint/geometry/atomic_file.h"
+
+#include <atomic>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+
+#include "shotpaint/geometry/errors.h"
+
+namespace shotpaint {
+
+void write_file_atomically(const std::filesystem::path& target,
+                           const std::function<void(const std::filesystem::path&)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw IoError(target.string() + ": folder " + folder.string() + " does not exist");
+  }
+  static std::atomic<unsigned> counter{0};
+  const fs::path temporary =
+      folder / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
+                std::to_string(counter++));
+  try {
+    write(temporary);
+  } catch (...) {
+    fs::remove(temporary, ec);
+    throw;
+  }
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw IoError(target.string() + ": cannot write: " + ec.message());
+  }
+}
+
+}  // namespace shotpaint

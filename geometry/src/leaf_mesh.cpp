@@ -1,0 +1,31 @@
+#include "shotpaint/geometry/leaf_mesh.h"
+
+namespace shotpaint {
+
+LeafMesh extract_leaf_mesh(const SubdivisionForest& forest) {
+  LeafMesh out;
+  std::vector<std::uint32_t> compact(forest.vertex_capacity(), kNone);
+  out.mesh.triangles.reserve(forest.leaf_count());
+  out.materials.reserve(forest.leaf_count());
+  out.base_of.reserve(forest.leaf_count());
+  for (NodeId root = 0; root < forest.base_triangle_count(); ++root) {
+    forest.for_each_leaf(root, [&](NodeId leaf) {
+      const ForestNode& n = forest.node(leaf);
+      Tri t;
+      for (int k = 0; k < 3; ++k) {
+        std::uint32_t& c = compact[n.v[k]];
+        if (c == kNone) {
+          c = static_cast<std::uint32_t>(out.mesh.positions.size());
+          out.mesh.positions.push_back(forest.position(n.v[k]));
+        }
+        t[k] = c;
+      }
+      out.mesh.triangles.push_back(t);
+      out.materials.push_back(n.material);
+      out.base_of.push_back(root);
+    });
+  }
+  return out;
+}
+
+}  // namespace shotpaint

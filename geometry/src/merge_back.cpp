@@ -1,0 +1,51 @@
+#include "shotpaint/geometry/merge_back.h"
+
+namespace shotpaint {
+namespace {
+
+bool meets(const SubdivisionForest& forest, NodeId id, const Capsule& region) {
+  const auto c = forest.corners(id);
+  // Cheap accept first: most deferred nodes sit well inside the region.
+  if (region.contains(c[0])) return true;
+  return region.meets_triangle(c[0], c[1], c[2]);
+}
+
+}  // namespace
+
+std::size_t merge_uniform(SubdivisionForest& forest, std::vector<NodeId> candidates,
+                          const Capsule* keep, std::vector<NodeId>* deferred) {
+  std::size_t merges = 0;
+  while (!candidates.empty()) {
+    const NodeId id = candidates.back();
+    candidates.pop_back();
+    if (id >= forest.node_capacity()) continue;
+    const ForestNode& n = forest.node(id);
+    if (!n.alive || n.is_leaf()) continue;
+    const NodeId partner = forest.partner_of(id);
+    if (keep && (meets(forest, id, *keep) ||
+                 (partner != kNone && meets(forest, partner, *keep)))) {
+      if (deferred) deferred->push_back(id);
+      continue;
+    }
+    if (!forest.try_merge(id)) continue;
+    ++merges;
+    const NodeId parent = forest.node(id).parent;
+    if (parent != kNone) candidates.push_back(parent);
+    if (partner != kNone) {
+      const NodeId partner_parent = forest.node(partner).parent;
+      if (partner_parent != kNone) candidates.push_back(partner_parent);
+    }
+  }
+  return merges;
+}
+
+std::size_t merge_everywhere(SubdivisionForest& forest) {
+  std::vector<NodeId> internal;
+  for (NodeId id = 0; id < forest.node_capacity(); ++id) {
+    const ForestNode& n = forest.node(id);
+    if (n.alive && !n.is_leaf()) internal.push_back(id);
+  }
+  return merge_uniform(forest, std::move(internal));
+}
+
+}  // namespace shotpaint

@@ -1,0 +1,40 @@
+# Kernel tests: one GoogleTest executable, one source per kernel source.
+set(SHOTPAINT_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/meshes")
+
+add_executable(geometry_tests
+  geometry/default_part_test.cpp
+  geometry/materials_test.cpp
+  geometry/merge_back_test.cpp
+  geometry/mesh_io_test.cpp
+  geometry/mesh_report_test.cpp
+  geometry/mmu_segmentation_test.cpp
+  geometry/paint_history_test.cpp
+  geometry/painted_3mf_test.cpp
+  geometry/painted_mesh_test.cpp
+  geometry/preprocess_test.cpp
+  geometry/primitive_distance_test.cpp
+  geometry/sphere_paint_test.cpp
+  geometry/stroke_file_test.cpp
+  geometry/subdivision_forest_test.cpp
+  geometry/subdivision_test.cpp
+  geometry/triangle_bvh_test.cpp
+)
+target_include_directories(geometry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(geometry_tests PRIVATE shotpaint_geometry GTest::gtest_main)
+target_compile_definitions(geometry_tests PRIVATE
+  SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
+  SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+include(GoogleTest)
+gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
+
+# Command-line tests drive the real `shotpaint` binary (and PrusaSlicer where
+# installed) with Debian's Python.
+if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
+  add_test(NAME cli_tests
+    COMMAND /usr/bin/python3 -m unittest -v test_cli
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  set_tests_properties(cli_tests PROPERTIES
+    ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
+    TIMEOUT 900)
+endif()

@@ -1,0 +1,103 @@
+#include "shotpaint/geometry/painted_mesh.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "paint_test_meshes.h"
+#include "shotpaint/geometry/errors.h"
+
+namespace shotpaint {
+namespace {
+
+StrokeSample at(const Vec3& p, double r, Material m) {
+  StrokeSample s;
+  s.position = p;
+  s.radius = r;
+  s.material = m;
+  return s;
+}
+
+void expect_closed_and_conforming(const PaintedMesh& mesh, const std::string& when) {
+  const LeafMesh leaves = extract_leaf_mesh(mesh.forest());
+  const auto c = test::census(leaves.mesh);
+  EXPECT_EQ(c.boundary, 0u) << when;
+  EXPECT_EQ(c.non_manifold, 0u) << when;
+  EXPECT_EQ(c.misoriented, 0u) << when;
+}
+
+// Property test: a closed mesh stays closed and conforming through 10,000
+// random strokes, undos and redos (fixed seed, so a failure reproduces).
+TEST(PaintedMesh, TenThousandRandomStrokesKeepAClosedMeshClosed) {
+  const TriangleMesh base = test::sphere(1);  // 32 triangles
+  PaintedMesh mesh(base);
+  const TriangleBvh surface(base);
+  std::mt19937 rng(2026);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> radius(0.02, 0.4);
+  std::size_t undos = 0, redos = 0, peak_leaves = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const int action = static_cast<int>(rng() % 20);
+    if (action == 0) {
+      undos += mesh.undo();
+    } else if (action == 1) {
+      redos += mesh.redo();
+    } else {
+      Stroke s{i, {}};
+      Vec3 p = Vec3(n(rng), n(rng), n(rng)).normalized();
+      const double r = radius(rng);
+      const Material m = static_cast<Material>(rng() % 4);
+      for (int k = 0, count = 1 + static_cast<int>(rng() % 3); k < count; ++k) {
+        s.samples.push_back(at(surface.closest_point(p).point, r, m));
+        p = (p + r * Vec3(n(rng), n(rng), n(rng))).normalized();
+      }
+      mesh.paint_stroke(s);
+    }
+    peak_leaves = std::max(peak_leaves, mesh.forest().leaf_count());
+    if (i % 1000 == 999) {
+      expect_closed_and_conforming(mesh, "after step " + std::to_string(i));
+      test::expect_neighbor_links(mesh.forest());
+    }
+  }
+  EXPECT_GT(undos, 100u);
+  EXPECT_GT(redos, 10u);
+  EXPECT_GT(peak_leaves, 1000u);
+}
+
+TEST(PaintedMesh, RejectsBadSamplesWithoutChangingAnything) {
+  PaintedMesh mesh(test::flat_grid(4, 4.0));
+  const SubdivisionForest before = mesh.forest();
+  const Vec3 p(2, 2, 0);
+  for (double r : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity(), 1e6, 1e-9}) {
+    EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, r, 1)}}), InvalidInputError) << r;
+  }
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, 1.0, 16)}}), InvalidInputError);
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(Vec3(2, std::nan(""), 0), 1.0, 1)}}),
+               InvalidInputError);
+  // A bad sample in the middle of a stroke takes back the samples before it.
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, 0.5, 1), at(p, -0.5, 1)}}), InvalidInputError);
+  EXPECT_TRUE(mesh.forest() == before);
+  EXPECT_EQ(mesh.history().undo_count(), 0u);
+}
+
+TEST(PaintedMesh, RejectsBadOptions) {
+  BrushOptions o;
+  o.edge_factor = 1.5;
+  EXPECT_THROW(PaintedMesh(test::flat_grid(1, 1.0), o), InvalidInputError);
+  o = BrushOptions{};
+  o.influence_factor = 0.5;
+  EXPECT_THROW(PaintedMesh(test::flat_grid(1, 1.0), o), InvalidInputError);
+}
+
+TEST(PaintedMesh, MemoryFollowsDetailNotHistory) {
+  // Painting the same spot over and over must not grow the mesh.
+  PaintedMesh mesh(test::flat_grid(8, 8.0));
+  mesh.paint_stroke(Stroke{0, {at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  const std::size_t after_first = mesh.forest().leaf_count();
+  for (int i = 1; i < 50; ++i) mesh.paint_stroke(Stroke{i, {at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
+  mesh.paint_stroke(Stroke{99, {at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  EXPECT_EQ(mesh.forest().leaf_count(), after_first);
+}
+
+}  // namespace
+}  // namespace shotpaint
