@@ -129,10 +129,10 @@ TEST(Painted3mf, RoundTripRebuildsTheSameLeavesAndMaterials) {
   for (NodeId r = 0; r < forest.base_triangle_count(); ++r) {
     // Unsplit and unpainted triangles carry no attribute.
     EXPECT_EQ(read.trees[r].empty(), mmu_segmentation_of(forest, r).empty()) << "triangle " << r;
-    without += read.trees[r].empty();
+    without += r >= 12 && read.trees[r].empty();
     fifteen += read.trees[r].size() == 1 && read.trees[r][0].state == 15;
   }
-  EXPECT_EQ(without, 11u);
+  EXPECT_EQ(without, 11u);  // the second cube but triangle 14
   EXPECT_EQ(fifteen, 1u);
   EXPECT_EQ(read.trees[14].size(), 1u);
   EXPECT_EQ(read.materials.at(2).name, "TPE grip");

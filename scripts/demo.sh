@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job: set up, build, and paint the bundled default part.
+# Results go to ./out/demo (or the folder given as the first argument).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh build
+scripts/build.sh release >/dev/null
+build/release/export/shotpaint demo -o "${1:-out/demo}"

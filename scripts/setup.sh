@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages Shotpaint needs, only those missing.
+#   scripts/setup.sh build   what building and running the main job needs
+#   scripts/setup.sh test    that, plus what the tests drive (PrusaSlicer)
+set -euo pipefail
+
+profile="${1:-build}"
+packages=(g++ cmake ninja-build ccache pkg-config python3
+          libeigen3-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libzip-dev libpugixml-dev
+          libgtest-dev libgmock-dev libbenchmark-dev)
+if [ "$profile" = test ]; then
+  packages+=(prusa-slicer)
+elif [ "$profile" != build ]; then
+  echo "usage: scripts/setup.sh [build|test]" >&2
+  exit 2
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+if [ "$(id -u)" -eq 0 ]; then
+  sudo_cmd=()
+elif command -v sudo >/dev/null; then
+  sudo_cmd=(sudo)
+else
+  echo "setup: missing packages (${missing[*]}) and not root; install them with apt-get" >&2
+  exit 1
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
