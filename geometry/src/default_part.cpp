@@ -19,7 +19,8 @@ namespace {
 // stay large; the taper makes the ends 30 % slimmer than the middle.
 constexpr double kSuperellipseExponent = 6.0;
 constexpr double kEndTaper = 0.3;
-constexpr double kDomeFraction = 0.15;  // how far the end caps bulge, relative to min(width, height)
+constexpr double kDomeFraction =
+    0.15;  // how far the end caps bulge, relative to min(width, height)
 
 // The bundled session (the paper's Fig. 8): a fine "S" and a coarse grip band.
 constexpr Material kLetterMaterial = 1;
@@ -75,7 +76,8 @@ Vec3 crossing_point(const TriangleMesh& mesh, const EdgeKey& edge, double x0) {
 // Precondition: no vertex lies on the plane, so every cut triangle crosses it
 // through exactly two edges.
 std::vector<std::vector<Vec3>> section_loops(const TriangleMesh& mesh, double x0) {
-  std::map<EdgeKey, std::vector<EdgeKey>> links;  // crossed edge -> the other crossed edge of each cut triangle
+  std::map<EdgeKey, std::vector<EdgeKey>>
+      links;  // crossed edge -> the other crossed edge of each cut triangle
   for (const Tri& tri : mesh.triangles) {
     std::vector<EdgeKey> crossed;
     for (int j = 0; j < 3; ++j) {
@@ -99,7 +101,8 @@ std::vector<std::vector<Vec3>> section_loops(const TriangleMesh& mesh, double x0
     do {
       const std::vector<EdgeKey>& next = links.at(current);
       if (next.size() != 2) {
-        throw TopologyError("default strokes: the part is not closed and manifold where the grip band goes");
+        throw TopologyError(
+            "default strokes: the part is not closed and manifold where the grip band goes");
       }
       visited.insert(current);
       loop.push_back(crossing_point(mesh, current, x0));
@@ -193,7 +196,9 @@ LetterSite choose_letter_site(const TriangleMesh& mesh, double band_min_x, doubl
       found = true;
     }
   }
-  if (!found) throw InvalidInputError("default strokes: the part has no upward-facing triangle beside the grip band");
+  if (!found)
+    throw InvalidInputError(
+        "default strokes: the part has no upward-facing triangle beside the grip band");
   return best;
 }
 
@@ -202,8 +207,9 @@ Stroke letter_s_stroke(const TriangleMesh& mesh, const LetterSite& site, long id
   const double reach = site.inradius - 1.5 * kLetterRadiusMm - 0.05;
   const double height = std::min(kLetterHeightMm, 2.0 * reach);
   if (height < kLetterMinHeightMm) {
-    throw InvalidInputError("default strokes: no upward-facing triangle is large enough for the S (inradius " +
-                            std::to_string(site.inradius) + " mm)");
+    throw InvalidInputError(
+        "default strokes: no upward-facing triangle is large enough for the S (inradius " +
+        std::to_string(site.inradius) + " mm)");
   }
   const Vec3 normal = triangle_normal(mesh, mesh.triangles[site.triangle]).normalized();
   // Upright when the part is seen from above with +y pointing up.
@@ -285,7 +291,8 @@ std::vector<Stroke> make_default_strokes(const TriangleMesh& part) {
     slices.push_back(x0);
   }
   const double band_gap = kGripRadiusMm + 2.0;
-  const LetterSite site = choose_letter_site(part, slices.front() - band_gap, slices.back() + band_gap);
+  const LetterSite site =
+      choose_letter_site(part, slices.front() - band_gap, slices.back() + band_gap);
 
   std::vector<Stroke> strokes;
   double time = 0.0;

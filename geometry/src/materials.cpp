@@ -29,7 +29,8 @@ std::string json_error_detail(const nlohmann::json::parse_error& error) {
 // nlohmann reports a literal that overflows a double (1e999) without a
 // position, but quotes the literal; its first occurrence gives the byte
 // (counted from 1, as nlohmann counts).
-std::string overflow_position(const nlohmann::json::out_of_range& error, const std::string& content) {
+std::string overflow_position(const nlohmann::json::out_of_range& error,
+                              const std::string& content) {
   const std::string message = error.what();
   const std::size_t open = message.find('\'');
   const std::size_t close = message.rfind('\'');
@@ -54,7 +55,8 @@ void check_id(Material id) {
 
 MaterialInfo parse_entry(const nlohmann::json& entry, const std::string& file,
                          const std::string& where) {
-  if (!entry.is_object()) throw ParseError(file, where, "expected an object {\"id\", \"name\", \"color\"}");
+  if (!entry.is_object())
+    throw ParseError(file, where, "expected an object {\"id\", \"name\", \"color\"}");
   for (const auto& item : entry.items()) {
     const std::string& key = item.key();
     if (key != "id" && key != "name" && key != "color") {
@@ -62,7 +64,8 @@ MaterialInfo parse_entry(const nlohmann::json& entry, const std::string& file,
     }
   }
   for (const char* key : {"id", "name", "color"}) {
-    if (!entry.contains(key)) throw ParseError(file, where, std::string("missing field \"") + key + "\"");
+    if (!entry.contains(key))
+      throw ParseError(file, where, std::string("missing field \"") + key + "\"");
   }
 
   const nlohmann::json& id = entry["id"];
@@ -147,13 +150,15 @@ MaterialTable read_materials_json(const std::filesystem::path& path) {
   try {
     document = nlohmann::json::parse(content.str());
   } catch (const nlohmann::json::parse_error& error) {
-    throw ParseError(file, "byte " + std::to_string(error.byte), "malformed JSON: " + json_error_detail(error));
+    throw ParseError(file, "byte " + std::to_string(error.byte),
+                     "malformed JSON: " + json_error_detail(error));
   } catch (const nlohmann::json::out_of_range& error) {
     throw ParseError(file, overflow_position(error, content.str()), "number out of range");
   }
   if (!document.is_array()) {
     const std::size_t start = content.str().find_first_not_of(" \t\r\n");
-    throw ParseError(file, "byte " + std::to_string(start + 1), "expected a JSON list of materials");
+    throw ParseError(file, "byte " + std::to_string(start + 1),
+                     "expected a JSON list of materials");
   }
 
   MaterialTable table;

@@ -139,7 +139,7 @@ void set_tree_materials(SubdivisionForest& forest, NodeId root, const PaintTree&
     const auto [t, f] = stack.back();
     stack.pop_back();
     if (tree[t].split_sides == 0) {
-      forest.set_material(f, tree[t].state);
+      forest.set_material(f, material_of_prusa_state(tree[t].state));
       continue;
     }
     const NodeId first = forest.node(f).first_child;
@@ -161,7 +161,7 @@ const Tri2 kBaseParams = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
 struct TreeGeometry {
   std::vector<Tri2> cell;            // per tree node
   std::vector<double> size;          // longest edge in 3D, per node
-  std::vector<Material> uniform;     // the one state of the subtree, or kMixed
+  std::vector<Material> uniform;     // the one material of the subtree, or kMixed
   std::vector<std::vector<std::uint32_t>> children;
 };
 
@@ -190,7 +190,7 @@ TreeGeometry tree_geometry(const PaintTree& tree, const std::vector<std::uint32_
     }
     g.size[i] = longest;
     if (g.children[i].empty()) {
-      g.uniform[i] = tree[i].state;
+      g.uniform[i] = material_of_prusa_state(tree[i].state);
       continue;
     }
     Material u = g.uniform[g.children[i][0]];
@@ -235,7 +235,7 @@ double inside_margin(const Tri2& t, const Vec2& x) {
   return std::min({b0, b1, 1.0 - b0 - b1});
 }
 
-Material state_at(const TreeGeometry& g, const Vec2& x) {
+Material material_at(const TreeGeometry& g, const Vec2& x) {
   std::uint32_t i = 0;
   while (g.uniform[i] == kMixed) {
     std::uint32_t best = g.children[i][0];
@@ -266,7 +266,7 @@ Tri2 forest_params(const SubdivisionForest& forest, NodeId id, int* depth) {
 }
 
 struct Overlap {
-  std::uint32_t states = 0;  // bit k: state k occurs under the leaf
+  std::uint64_t materials = 0;  // bit k: material k occurs under the leaf
   double finest = 1e300;     // size of the smallest uniform cell met
 };
 
@@ -278,7 +278,7 @@ Overlap overlap_with(const TreeGeometry& g, const Tri2& leaf) {
     stack.pop_back();
     if (!interiors_overlap(g.cell[i], leaf)) continue;
     if (g.uniform[i] != kMixed) {
-      o.states |= 1u << g.uniform[i];
+      o.materials |= std::uint64_t{1} << g.uniform[i];
       o.finest = std::min(o.finest, g.size[i]);
     } else {
       stack.insert(stack.end(), g.children[i].begin(), g.children[i].end());
@@ -302,22 +302,35 @@ void resample_tree(SubdivisionForest& forest, NodeId root, const PaintTree& tree
     int depth = 0;
     const Tri2 cell = forest_params(forest, leaf, &depth);
     const Overlap o = overlap_with(g, cell);
-    if (std::popcount(o.states) == 1) {
-      forest.set_material(leaf, static_cast<Material>(std::countr_zero(o.states)));
+    if (std::popcount(o.materials) == 1) {
+      forest.set_material(leaf, static_cast<Material>(std::countr_zero(o.materials)));
       continue;
     }
-    const bool finer_needed = o.states != 0 && depth < kMaxResampleDepth &&
+    const bool finer_needed = o.materials != 0 && depth < kMaxResampleDepth &&
                               forest.longest_edge_length(leaf) > kResampleFactor * o.finest;
     if (finer_needed && forest.refine_leaf(leaf)) {
       forest.for_each_leaf(leaf, [&](NodeId l) { work.push_back(l); });
       continue;
     }
     const Vec2 centroid = (cell[0] + cell[1] + cell[2]) / 3.0;
-    forest.set_material(leaf, state_at(g, centroid));
+    forest.set_material(leaf, material_at(g, centroid));
   }
 }
 
 }  // namespace
+
+Material prusa_state_of(Material material) {
+  if (material >= kMaxState) {
+    throw InvalidInputError("material " + std::to_string(material) +
+                            " has no PrusaSlicer extruder state (materials 0..14 print with "
+                            "extruders 1..15)");
+  }
+  return material == 0 ? 0 : static_cast<Material>(material + 1);
+}
+
+Material material_of_prusa_state(Material state) {
+  return state <= 1 ? 0 : static_cast<Material>(state - 1);
+}
 
 std::string encode_paint_tree(const PaintTree& tree) {
   if (tree.empty()) return "";
@@ -426,7 +439,7 @@ PaintTree paint_tree_of(const SubdivisionForest& forest, NodeId root) {
     const ForestNode& n = forest.node(id);
     PaintTreeNode out;
     if (n.is_leaf()) {
-      out.state = n.material;
+      out.state = prusa_state_of(n.material);
     } else {
       out.split_sides = 1;
       out.special_side = n.split_vertex;
@@ -458,7 +471,7 @@ std::size_t apply_paint_trees(SubdivisionForest& forest, const std::vector<Paint
     tree[i] = trees[i].empty() ? &kUnpainted : &trees[i];
     end[i] = subtree_ends(*tree[i]);
     for (const PaintTreeNode& n : *tree[i]) {
-      if (n.split_sides == 0 && n.state >= kMaxMaterials) {
+      if (n.split_sides == 0 && n.state > kMaxState) {
         throw InvalidInputError("apply_paint_trees: tree " + std::to_string(i) + " has state " +
                                 std::to_string(n.state));
       }

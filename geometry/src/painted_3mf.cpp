@@ -4,8 +4,10 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -83,9 +85,6 @@ std::string model_xml(const SubdivisionForest& forest, const MaterialTable& mate
   const std::vector<Material> dominant = dominant_materials(forest, &overall);
 
   pugi::xml_document doc;
-  pugi::xml_node decl = doc.append_child(pugi::node_declaration);
-  decl.append_attribute("version") = "1.0";
-  decl.append_attribute("encoding") = "UTF-8";
   pugi::xml_node model = doc.append_child("model");
   model.append_attribute("unit") = "millimeter";
   model.append_attribute("xml:lang") = "en-US";
@@ -174,7 +173,8 @@ class ZipArchive {
  public:
   explicit ZipArchive(const fs::path& path) : path_(path) {
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw IoError(path.string() + ": cannot open: no such file");
+    if (!fs::exists(path, ec)) throw IoError(path.string() + ": cannot open: no such file");
+    if (!fs::is_regular_file(path, ec)) throw IoError(path.string() + ": cannot open: not a file");
     int code = 0;
     zip_ = zip_open(path.c_str(), ZIP_RDONLY, &code);
     if (zip_) return;

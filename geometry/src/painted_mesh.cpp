@@ -97,26 +97,36 @@ void PaintedMesh::begin_stroke() {
   merge_candidates_.clear();
 }
 
+void PaintedMesh::enqueue(NodeId id) {
+  if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
+  if (queued_[id]) return;
+  queued_[id] = 1;
+  merge_candidates_.push_back(id);
+}
+
 void PaintedMesh::queue_merge_candidates() {
   const std::vector<ForestEdit>& log = *stroke_log_;
   for (; log_scanned_ < log.size(); ++log_scanned_) {
     const ForestEdit& e = log[log_scanned_];
     if (e.kind == ForestEdit::Kind::kBisect) {
-      merge_candidates_.push_back(e.first);
-      if (e.second != kNone) merge_candidates_.push_back(e.second);
+      enqueue(e.first);
+      if (e.second != kNone) enqueue(e.second);
     } else if (e.kind == ForestEdit::Kind::kSetMaterial) {
       const NodeId parent = forest_.node(e.first).parent;
-      if (parent != kNone) merge_candidates_.push_back(parent);
+      if (parent != kNone) enqueue(parent);
     }
   }
 }
 
 std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
   queue_merge_candidates();
+  std::vector<NodeId> candidates = std::move(merge_candidates_);
+  merge_candidates_.clear();
+  for (NodeId id : candidates) queued_[id] = 0;
   std::vector<NodeId> deferred;
-  const std::size_t merges = merge_uniform(forest_, std::move(merge_candidates_),
-                                           keep ? &*keep : nullptr, &deferred);
-  merge_candidates_ = std::move(deferred);
+  const std::size_t merges =
+      merge_uniform(forest_, std::move(candidates), keep ? &*keep : nullptr, &deferred);
+  for (NodeId id : deferred) enqueue(id);
   log_scanned_ = stroke_log_->size();  // merges are not candidates themselves
   return merges;
 }
@@ -161,7 +171,10 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
       paint_sweep(forest_, sweep, leaves_scratch_, std::span<const NodeId>(seeds, seed_count))
           .changed_leaves;
 
-  result.merges = merge_outside(influence);
+  if (++samples_since_merge_ >= options_.merge_interval) {
+    result.merges = merge_outside(influence);
+    samples_since_merge_ = 0;
+  }
   previous_ = Contact{s, hit, force};
   previous_influence_ = influence;
   return result;

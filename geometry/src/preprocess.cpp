@@ -5,10 +5,9 @@
 // the tolerance.
 #include "shotpaint/geometry/preprocess.h"
 
+#include <Eigen/Geometry>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -47,7 +46,9 @@ Vec3 pos(const OmMesh& m, VH v) {
   return {p[0], p[1], p[2]};
 }
 
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 double triangle_min_angle_deg(const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 corner[3] = {a, b, c};
@@ -65,7 +66,8 @@ double mesh_min_angle_deg(const TriangleMesh& mesh) {
   if (mesh.triangles.empty()) return 0.0;
   double best = 180.0;
   for (const Tri& t : mesh.triangles)
-    best = std::min(best, triangle_min_angle_deg(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]));
+    best = std::min(best, triangle_min_angle_deg(mesh.positions[t[0]], mesh.positions[t[1]],
+                                                 mesh.positions[t[2]]));
   return best;
 }
 
@@ -125,7 +127,8 @@ class TriangleGrid {
       cell_ *= 1.5;
     }
     origin_ = box.min;
-    std::vector<std::uint32_t> counts(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+    std::vector<std::uint32_t> counts(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2] + 1,
+                                      0);
     for (int pass = 0; pass < 2; ++pass) {
       for (std::uint32_t ti = 0; ti < mesh.triangles.size(); ++ti) {
         const Tri& t = mesh.triangles[ti];
@@ -136,8 +139,10 @@ class TriangleGrid {
           for (int y = lo[1]; y <= hi[1]; ++y)
             for (int z = lo[2]; z <= hi[2]; ++z) {
               const std::size_t c = index(x, y, z);
-              if (pass == 0) ++counts[c + 1];
-              else items_[start_[c] + counts[c]++] = ti;
+              if (pass == 0)
+                ++counts[c + 1];
+              else
+                items_[start_[c] + counts[c]++] = ti;
             }
       }
       if (pass == 0) {
@@ -161,15 +166,17 @@ class TriangleGrid {
       for (int x = std::max(0, c[0] - r); x <= std::min(dims_[0] - 1, c[0] + r); ++x)
         for (int y = std::max(0, c[1] - r); y <= std::min(dims_[1] - 1, c[1] + r); ++y)
           for (int z = std::max(0, c[2] - r); z <= std::min(dims_[2] - 1, c[2] + r); ++z) {
-            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r) continue;
+            if (std::max({std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2])}) != r)
+              continue;
             const std::size_t cell = index(x, y, z);
             for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k) {
               const std::uint32_t ti = items_[k];
               if (stamp_[ti] == epoch_) continue;
               stamp_[ti] = epoch_;
               const Tri& t = mesh_.triangles[ti];
-              best = std::min(best, point_triangle_distance_sq(p, mesh_.positions[t[0]], mesh_.positions[t[1]],
-                                                               mesh_.positions[t[2]]));
+              best = std::min(
+                  best, point_triangle_distance_sq(p, mesh_.positions[t[0]], mesh_.positions[t[1]],
+                                                   mesh_.positions[t[2]]));
             }
           }
       if (best <= (r * cell_) * (r * cell_)) break;
@@ -203,16 +210,15 @@ class TriangleGrid {
 // midpoints; thinned to a bounded count) to the surface of `to`.
 double sampled_deviation(const TriangleMesh& from, const TriangleMesh& to) {
   TriangleGrid grid(to);
-  const std::size_t stride =
-      std::max<std::size_t>(1, (5 * from.triangles.size() + kMaxDeviationSamples - 1) / kMaxDeviationSamples);
+  const std::size_t stride = std::max<std::size_t>(
+      1, (5 * from.triangles.size() + kMaxDeviationSamples - 1) / kMaxDeviationSamples);
   double worst = 0.0;
   for (std::size_t ti = 0; ti < from.triangles.size(); ti += stride) {
     const Vec3& a = from.positions[from.triangles[ti][0]];
     const Vec3& b = from.positions[from.triangles[ti][1]];
     const Vec3& c = from.positions[from.triangles[ti][2]];
     const Vec3 samples[] = {a, (a + b + c) / 3.0, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
-    for (const Vec3& s : samples)
-      worst = std::max(worst, grid.distance(s));
+    for (const Vec3& s : samples) worst = std::max(worst, grid.distance(s));
   }
   return worst;
 }
@@ -233,8 +239,8 @@ double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x
 double area2(const Vec2& a, const Vec2& b, const Vec2& c) { return cross2(b - a, c - a); }
 
 // Parameters (s, t) where segments a0->a1 and b0->b1 cross strictly inside both.
-std::optional<std::pair<double, double>> proper_crossing(const Vec2& a0, const Vec2& a1, const Vec2& b0,
-                                                         const Vec2& b1) {
+std::optional<std::pair<double, double>> proper_crossing(const Vec2& a0, const Vec2& a1,
+                                                         const Vec2& b0, const Vec2& b1) {
   const Vec2 r = a1 - a0, q = b1 - b0, w = b0 - a0;
   const double denom = cross2(r, q);
   if (std::abs(denom) <= 1e-14 * r.norm() * q.norm()) return std::nullopt;
@@ -263,7 +269,8 @@ void build_openmesh(const TriangleMesh& mesh, OmMesh& om) {
   om.request_face_status();
   std::vector<VH> handles;
   handles.reserve(mesh.positions.size());
-  for (const Vec3& p : mesh.positions) handles.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
+  for (const Vec3& p : mesh.positions)
+    handles.push_back(om.add_vertex(OmMesh::Point(p.x(), p.y(), p.z())));
   std::size_t refused = 0, first_refused = 0;
   OmErrorsSilenced silence;
   for (std::size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
@@ -273,11 +280,12 @@ void build_openmesh(const TriangleMesh& mesh, OmMesh& om) {
     }
   }
   if (refused > 0) {
-    throw TopologyError("preprocess_mesh: the mesh is non-manifold (" + std::to_string(refused) + " of " +
-                        std::to_string(mesh.triangles.size()) + " triangles refused by OpenMesh, first is triangle " +
-                        std::to_string(first_refused) +
-                        ": an edge with more than two triangles, inconsistent orientation or a vertex joining "
-                        "separate fans); preprocess can't run on it");
+    throw TopologyError(
+        "preprocess_mesh: the mesh is non-manifold (" + std::to_string(refused) + " of " +
+        std::to_string(mesh.triangles.size()) +
+        " triangles refused by OpenMesh, first is triangle " + std::to_string(first_refused) +
+        ": an edge with more than two triangles, inconsistent orientation or a vertex joining "
+        "separate fans); preprocess can't run on it");
   }
 }
 
@@ -297,26 +305,32 @@ TriangleMesh extract(const OmMesh& om) {
 
 void validate(const TriangleMesh& mesh, const PreprocessOptions& options) {
   auto bad_option = [](const char* name) {
-    throw InvalidInputError(std::string("preprocess_mesh: option ") + name + " must be finite and >= 0");
+    throw InvalidInputError(std::string("preprocess_mesh: option ") + name +
+                            " must be finite and >= 0");
   };
-  if (!std::isfinite(options.surface_tolerance) || options.surface_tolerance < 0.0) bad_option("surface_tolerance");
+  if (!std::isfinite(options.surface_tolerance) || options.surface_tolerance < 0.0)
+    bad_option("surface_tolerance");
   if (!std::isfinite(options.short_edge_fraction) || options.short_edge_fraction < 0.0)
     bad_option("short_edge_fraction");
-  if (!std::isfinite(options.min_angle_gain_deg) || options.min_angle_gain_deg < 0.0) bad_option("min_angle_gain_deg");
+  if (!std::isfinite(options.min_angle_gain_deg) || options.min_angle_gain_deg < 0.0)
+    bad_option("min_angle_gain_deg");
   if (options.max_passes < 0) bad_option("max_passes");
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     if (!mesh.positions[i].allFinite())
-      throw InvalidInputError("preprocess_mesh: vertex " + std::to_string(i) + " has a non-finite coordinate");
+      throw InvalidInputError("preprocess_mesh: vertex " + std::to_string(i) +
+                              " has a non-finite coordinate");
   }
   for (std::size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
     const Tri& t = mesh.triangles[ti];
     for (std::uint32_t v : t) {
       if (v >= mesh.positions.size())
-        throw InvalidInputError("preprocess_mesh: triangle " + std::to_string(ti) + " uses vertex " +
-                                std::to_string(v) + " but there are only " + std::to_string(mesh.positions.size()));
+        throw InvalidInputError("preprocess_mesh: triangle " + std::to_string(ti) +
+                                " uses vertex " + std::to_string(v) + " but there are only " +
+                                std::to_string(mesh.positions.size()));
     }
     if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0])
-      throw InvalidInputError("preprocess_mesh: triangle " + std::to_string(ti) + " repeats a vertex");
+      throw InvalidInputError("preprocess_mesh: triangle " + std::to_string(ti) +
+                              " repeats a vertex");
   }
 }
 
@@ -371,8 +385,10 @@ class Editor {
     if (n0.squaredNorm() == 0.0 || n1.squaredNorm() == 0.0) return false;
     if (to_deg(angle_between(n0, n1)) > kFeatureAngleDeg) return false;
 
-    const double old_min = std::min(triangle_min_angle_deg(a, b, c), triangle_min_angle_deg(b, a, d));
-    const double new_min = std::min(triangle_min_angle_deg(a, d, c), triangle_min_angle_deg(d, b, c));
+    const double old_min =
+        std::min(triangle_min_angle_deg(a, b, c), triangle_min_angle_deg(b, a, d));
+    const double new_min =
+        std::min(triangle_min_angle_deg(a, d, c), triangle_min_angle_deg(d, b, c));
     if (new_min < old_min + gain_deg_) return false;
 
     // Over a plane where the quad projects strictly convex, both diagonal
@@ -380,15 +396,16 @@ class Editor {
     // so their largest gap sits where the diagonals cross.
     const Frame frame = frame_for(n0.normalized() + n1.normalized());
     const Vec2 pa = frame(a), pb = frame(b), pc = frame(c), pd = frame(d);
-    const double eps = 1e-12 * std::max({(a - b).squaredNorm(), (c - d).squaredNorm(), (a - c).squaredNorm(),
-                                         (b - d).squaredNorm()});
+    const double eps = 1e-12 * std::max({(a - b).squaredNorm(), (c - d).squaredNorm(),
+                                         (a - c).squaredNorm(), (b - d).squaredNorm()});
     if (area2(pa, pb, pc) <= eps || area2(pb, pa, pd) <= eps || area2(pa, pd, pc) <= eps ||
         area2(pd, pb, pc) <= eps)
       return false;
     const auto crossing = proper_crossing(pa, pb, pc, pd);
     if (!crossing) return false;
     const Vec3 on_old = a + crossing->first * (b - a), on_new = c + crossing->second * (d - c);
-    const double bound = (on_old - on_new).norm() + std::max(m_.property(bound_, f0), m_.property(bound_, f1));
+    const double bound =
+        (on_old - on_new).norm() + std::max(m_.property(bound_, f0), m_.property(bound_, f1));
     if (bound > tolerance_) return false;
 
     m_.flip(e);
@@ -400,7 +417,9 @@ class Editor {
   bool try_collapse(EH e) {
     if (m_.status(e).deleted()) return false;
     const HH h0 = m_.halfedge_handle(e, 0);
-    if ((pos(m_, m_.from_vertex_handle(h0)) - pos(m_, m_.to_vertex_handle(h0))).norm() >= short_edge_) return false;
+    if ((pos(m_, m_.from_vertex_handle(h0)) - pos(m_, m_.to_vertex_handle(h0))).norm() >=
+        short_edge_)
+      return false;
     const HH h1 = m_.halfedge_handle(e, 1);
     const auto b0 = collapse_bound(h0), b1 = collapse_bound(h1);
     if (!b0 && !b1) return false;
@@ -423,15 +442,15 @@ class Editor {
   std::optional<double> collapse_bound(HH h) {
     const VH v0 = m_.from_vertex_handle(h), v1 = m_.to_vertex_handle(h);
     // Boundary vertices stay where they are, so the outline never moves.
-    if (!m_.is_collapse_ok(h)) return std::nullopt;
+    if (m_.is_boundary(v0) || !m_.is_collapse_ok(h)) return std::nullopt;
     struct Corner {
       VH p, q;
       FH f;
     };
     std::vector<Corner> old_fan;
     for (HH out : m_.voh_range(v0)) {
-      old_fan.push_back({m_.to_vertex_handle(out), m_.to_vertex_handle(m_.next_halfedge_handle(out)),
-                         m_.face_handle(out)});
+      old_fan.push_back({m_.to_vertex_handle(out),
+                         m_.to_vertex_handle(m_.next_halfedge_handle(out)), m_.face_handle(out)});
     }
     const Vec3 x0 = pos(m_, v0), x1 = pos(m_, v1);
     Vec3 normal = Vec3::Zero();
@@ -456,7 +475,8 @@ class Editor {
       inherited = std::max(inherited, m_.property(bound_, k.f));
       if (k.p == v1 || k.q == v1) continue;
       if (area2(p1, pp, pq) <= eps) return std::nullopt;
-      if ((xp - x0).cross(xq - x0).dot((xp - x1).cross(xq - x1)) <= 0.0) return std::nullopt;  // normal flips
+      if ((xp - x0).cross(xq - x0).dot((xp - x1).cross(xq - x1)) <= 0.0)
+        return std::nullopt;  // normal flips
       // Two triangles on the same three vertices (a tetrahedron-like pocket)
       // pass OpenMesh's vertex link test but would glue together.
       for (HH side : {m_.find_halfedge(k.p, k.q), m_.find_halfedge(k.q, k.p)}) {
@@ -480,7 +500,8 @@ class Editor {
       const Vec3 xp = pos(m_, k.p), xq = pos(m_, k.q);
       const Vec2 pp = frame(xp), pq = frame(xq);
       const double total = area2(p1, pp, pq);
-      const double w1 = area2(p0, pp, pq) / total, wp = area2(p1, p0, pq) / total, wq = area2(p1, pp, p0) / total;
+      const double w1 = area2(p0, pp, pq) / total, wp = area2(p1, p0, pq) / total,
+                   wq = area2(p1, pp, p0) / total;
       if (std::min({w1, wp, wq}) >= -1e-9) {
         deviation = (x0 - (w1 * x1 + wp * xp + wq * xq)).norm();
         break;
@@ -494,7 +515,8 @@ class Editor {
         const Vec3 xn = pos(m_, new_spoke.p);
         const auto crossing = proper_crossing(p0, frame(xo), p1, frame(xn));
         if (!crossing) continue;
-        const Vec3 on_old = x0 + crossing->first * (xo - x0), on_new = x1 + crossing->second * (xn - x1);
+        const Vec3 on_old = x0 + crossing->first * (xo - x0),
+                   on_new = x1 + crossing->second * (xn - x1);
         deviation = std::max(*deviation, (on_old - on_new).norm());
       }
     }
@@ -537,7 +559,8 @@ PreprocessReport preprocess_mesh(TriangleMesh& mesh, const PreprocessOptions& op
   if (editor.flips + editor.collapses == 0) return report;
 
   TriangleMesh edited = extract(om);
-  report.max_surface_deviation = std::max(sampled_deviation(edited, mesh), sampled_deviation(mesh, edited));
+  report.max_surface_deviation =
+      std::max(sampled_deviation(edited, mesh), sampled_deviation(mesh, edited));
   report.triangles_after = edited.triangles.size();
   report.min_angle_after_deg = mesh_min_angle_deg(edited);
   mesh = std::move(edited);

@@ -1,6 +1,7 @@
 #include "shotpaint/geometry/primitive_distance.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace shotpaint {
 
@@ -115,6 +116,16 @@ double segment_triangle_distance_squared(const Vec3& s0, const Vec3& s1, const V
   best = std::min(best, segment_segment_distance_squared(s0, s1, b, c));
   best = std::min(best, segment_segment_distance_squared(s0, s1, c, a));
   return best;
+}
+
+bool Capsule::meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
+  if (contains(a) || contains(b) || contains(c)) return true;
+  const Vec3 g = (a + b + c) / 3.0;
+  const double spread = std::sqrt(
+      std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
+  const double reach = radius + spread;
+  if (point_segment_distance_squared(g, start, end) > reach * reach) return false;
+  return segment_triangle_distance_squared(start, end, a, b, c) <= radius * radius;
 }
 
 }  // namespace shotpaint

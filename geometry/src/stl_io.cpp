@@ -165,7 +165,7 @@ TriangleMesh parse_ascii(const std::string& file, std::string_view text) {
           throw ParseError(file, cursor.where(),
                            "facet has " + std::to_string(loop.size()) + " vertices, needs 3");
         }
-        // Some exporters write polygons; a fan keeps their area.
+        // Longer loops are not standard STL; fanning them keeps the file usable.
         for (std::size_t k = 1; k + 1 < loop.size(); ++k) {
           welder.add_triangle(loop[0], loop[k], loop[k + 1]);
         }

@@ -169,7 +169,8 @@ std::vector<Stroke> read_strokes_jsonl(const std::filesystem::path& path) {
     if (!parsed.has_time) sample.t = static_cast<double>(stroke.samples.size());
     if (!stroke.samples.empty() && sample.t < stroke.samples.back().t) {
       context.fail("time \"t\" decreases within stroke " + std::to_string(id) + " (from " +
-                   std::to_string(stroke.samples.back().t) + " to " + std::to_string(sample.t) + ")");
+                   std::to_string(stroke.samples.back().t) + " to " + std::to_string(sample.t) +
+                   ")");
     }
     stroke.samples.push_back(sample);
     current_last_line = line;

@@ -13,7 +13,9 @@
 namespace shotpaint {
 namespace {
 
-Vec3 corner(const TriangleMesh& mesh, std::size_t t, int j) { return mesh.positions[mesh.triangles[t][j]]; }
+Vec3 corner(const TriangleMesh& mesh, std::size_t t, int j) {
+  return mesh.positions[mesh.triangles[t][j]];
+}
 
 double signed_volume(const TriangleMesh& mesh) {
   double volume = 0.0;
@@ -30,12 +32,15 @@ void expect_closed_and_oriented(const TriangleMesh& mesh) {
     for (int j = 0; j < 3; ++j) ++directed[{tri[j], tri[(j + 1) % 3]}];
   }
   for (const auto& [edge, count] : directed) {
-    EXPECT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second << " used twice in one direction";
+    EXPECT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second
+                        << " used twice in one direction";
     const auto reverse = directed.find({edge.second, edge.first});
-    EXPECT_TRUE(reverse != directed.end()) << "edge " << edge.first << "-" << edge.second << " is a border";
+    EXPECT_TRUE(reverse != directed.end())
+        << "edge " << edge.first << "-" << edge.second << " is a border";
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Vec3 n = (corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0));
+    const Vec3 n =
+        (corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0));
     EXPECT_GT(n.norm(), 1e-6) << "degenerate triangle " << t;
   }
 }
@@ -58,7 +63,8 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 double distance_to_mesh(const TriangleMesh& mesh, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    best = std::min(best, point_triangle_distance(p, corner(mesh, t, 0), corner(mesh, t, 1), corner(mesh, t, 2)));
+    best = std::min(best, point_triangle_distance(p, corner(mesh, t, 0), corner(mesh, t, 1),
+                                                  corner(mesh, t, 2)));
   }
   return best;
 }
@@ -79,7 +85,8 @@ Vec3 barycentric(const TriangleMesh& mesh, std::size_t t, const Vec3& p) {
 std::vector<const Stroke*> strokes_of(const std::vector<Stroke>& strokes, Material material) {
   std::vector<const Stroke*> found;
   for (const Stroke& stroke : strokes) {
-    if (!stroke.samples.empty() && stroke.samples.front().material == material) found.push_back(&stroke);
+    if (!stroke.samples.empty() && stroke.samples.front().material == material)
+      found.push_back(&stroke);
   }
   return found;
 }
@@ -88,7 +95,8 @@ void expect_dense(const Stroke& stroke) {
   for (std::size_t i = 1; i < stroke.samples.size(); ++i) {
     const StrokeSample& a = stroke.samples[i - 1];
     const StrokeSample& b = stroke.samples[i];
-    EXPECT_LE((b.position - a.position).norm(), a.radius / 2.0 + 1e-12) << "stroke " << stroke.id << " sample " << i;
+    EXPECT_LE((b.position - a.position).norm(), a.radius / 2.0 + 1e-12)
+        << "stroke " << stroke.id << " sample " << i;
     EXPECT_GE(b.t, a.t);
     EXPECT_EQ(b.material, a.material);
   }
@@ -117,9 +125,11 @@ TEST(DefaultPartMesh, TopFaceHasALargeUpwardTriangle) {
   const TriangleMesh part = make_handle_part();
   int large_upward = 0;
   for (std::size_t t = 0; t < part.triangles.size(); ++t) {
-    const Vec3 n = (corner(part, t, 1) - corner(part, t, 0)).cross(corner(part, t, 2) - corner(part, t, 0));
+    const Vec3 n =
+        (corner(part, t, 1) - corner(part, t, 0)).cross(corner(part, t, 2) - corner(part, t, 0));
     double shortest = 1e9;
-    for (int j = 0; j < 3; ++j) shortest = std::min(shortest, (corner(part, t, (j + 1) % 3) - corner(part, t, j)).norm());
+    for (int j = 0; j < 3; ++j)
+      shortest = std::min(shortest, (corner(part, t, (j + 1) % 3) - corner(part, t, j)).norm());
     if (n.normalized().z() > 0.95 && shortest >= 15.0) ++large_upward;
   }
   EXPECT_GE(large_upward, 1);
@@ -169,9 +179,13 @@ TEST(DefaultStrokes, LetterSLiesInsideOneTriangleAwayFromItsEdges) {
   // The one triangle whose interior holds the first sample.
   std::size_t host = part.triangles.size();
   for (std::size_t t = 0; t < part.triangles.size(); ++t) {
-    const Vec3 n = (corner(part, t, 1) - corner(part, t, 0)).cross(corner(part, t, 2) - corner(part, t, 0)).normalized();
+    const Vec3 n = (corner(part, t, 1) - corner(part, t, 0))
+                       .cross(corner(part, t, 2) - corner(part, t, 0))
+                       .normalized();
     const Vec3 b = barycentric(part, t, samples.front().position);
-    if (std::abs((samples.front().position - corner(part, t, 0)).dot(n)) < 1e-9 && b.minCoeff() > 0.0) host = t;
+    if (std::abs((samples.front().position - corner(part, t, 0)).dot(n)) < 1e-9 &&
+        b.minCoeff() > 0.0)
+      host = t;
   }
   ASSERT_LT(host, part.triangles.size()) << "first S sample is not inside any triangle";
   const Vec3 a = corner(part, host, 0), b = corner(part, host, 1), c = corner(part, host, 2);

@@ -94,8 +94,8 @@ TEST(MaterialsHexColor, ParsesCaseInsensitiveAndRoundTrips) {
 }
 
 TEST(MaterialsHexColor, RejectsMalformed) {
-  for (const std::string bad : {"", "2060c0", "#2060c", "#2060c00", "#20g0c0", " #2060c0", "#-20600",
-                                "rgb(1,2,3)"}) {
+  for (const std::string bad :
+       {"", "2060c0", "#2060c", "#2060c00", "#20g0c0", " #2060c0", "#-20600", "rgb(1,2,3)"}) {
     EXPECT_THROW(parse_hex_color(bad), InvalidInputError) << bad;
   }
 }
@@ -141,8 +141,8 @@ TEST(MaterialsJson, OverflowingNumberNamesItsByte) {
 }
 
 TEST(MaterialsJson, NotAList) {
-  const ParseError error =
-      expect_parse_error("materials_object.json", R"(  {"id": 1, "name": "A", "color": "#ffffff"})");
+  const ParseError error = expect_parse_error("materials_object.json",
+                                              R"(  {"id": 1, "name": "A", "color": "#ffffff"})");
   EXPECT_EQ(error.where(), "byte 3");
   EXPECT_NE(std::string(error.what()).find("list"), std::string::npos);
 }
@@ -158,38 +158,49 @@ class MaterialsJsonBadEntry : public ::testing::TestWithParam<BadEntry> {};
 
 TEST_P(MaterialsJsonBadEntry, NamesTheEntry) {
   const BadEntry& bad = GetParam();
-  const ParseError error = expect_parse_error(std::string("materials_") + bad.label + ".json", bad.content);
+  const ParseError error =
+      expect_parse_error(std::string("materials_") + bad.label + ".json", bad.content);
   EXPECT_EQ(error.where(), bad.where) << error.what();
   EXPECT_NE(std::string(error.what()).find(bad.fragment), std::string::npos) << error.what();
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, MaterialsJsonBadEntry,
-    ::testing::Values(
-        BadEntry{"unknown_id", R"([{"id": 1, "name": "A", "color": "#ffffff"},
+    ::testing::Values(BadEntry{"unknown_id", R"([{"id": 1, "name": "A", "color": "#ffffff"},
                                   {"id": 16, "name": "B", "color": "#000000"}])",
-                 "entry 1", "unknown material id 16"},
-        BadEntry{"negative_id", R"([{"id": -1, "name": "A", "color": "#ffffff"}])", "entry 0",
-                 "unknown material id -1"},
-        BadEntry{"fractional_id", R"([{"id": 1.5, "name": "A", "color": "#ffffff"}])", "entry 0",
-                 "integer"},
-        BadEntry{"duplicate_id", R"([{"id": 3, "name": "A", "color": "#ffffff"},
+                               "entry 1", "unknown material id 16"},
+                      BadEntry{"negative_id", R"([{"id": -1, "name": "A", "color": "#ffffff"}])",
+                               "entry 0", "unknown material id -1"},
+                      BadEntry{"fractional_id", R"([{"id": 1.5, "name": "A", "color": "#ffffff"}])",
+                               "entry 0", "integer"},
+                      BadEntry{"duplicate_id", R"([{"id": 3, "name": "A", "color": "#ffffff"},
                                     {"id": 4, "name": "B", "color": "#ffffff"},
                                     {"id": 3, "name": "C", "color": "#000000"}])",
-                 "entry 2", "duplicate material id 3"},
-        BadEntry{"bad_colour", R"([{"id": 3, "name": "A", "color": "#12345"}])", "entry 0", "#12345"},
-        BadEntry{"colour_not_string", R"([{"id": 3, "name": "A", "color": 255}])", "entry 0", "color"},
-        BadEntry{"missing_name", R"([{"id": 3, "color": "#123456"}])", "entry 0", "missing field \"name\""},
-        BadEntry{"missing_color", R"([{"id": 3, "name": "A"}])", "entry 0", "missing field \"color\""},
-        BadEntry{"empty_name", R"([{"id": 3, "name": "", "color": "#123456"}])", "entry 0", "empty"},
-        BadEntry{"unknown_field", R"([{"id": 3, "name": "A", "colour": "#123456", "color": "#123456"}])",
-                 "entry 0", "colour"},
-        BadEntry{"not_object", R"([{"id": 3, "name": "A", "color": "#123456"}, 7])", "entry 1", "object"}),
-    [](const ::testing::TestParamInfo<BadEntry>& case_info) { return std::string(case_info.param.label); });
+                               "entry 2", "duplicate material id 3"},
+                      BadEntry{"bad_colour", R"([{"id": 3, "name": "A", "color": "#12345"}])",
+                               "entry 0", "#12345"},
+                      BadEntry{"colour_not_string", R"([{"id": 3, "name": "A", "color": 255}])",
+                               "entry 0", "color"},
+                      BadEntry{"missing_name", R"([{"id": 3, "color": "#123456"}])", "entry 0",
+                               "missing field \"name\""},
+                      BadEntry{"missing_color", R"([{"id": 3, "name": "A"}])", "entry 0",
+                               "missing field \"color\""},
+                      BadEntry{"empty_name", R"([{"id": 3, "name": "", "color": "#123456"}])",
+                               "entry 0", "empty"},
+                      BadEntry{
+                          "unknown_field",
+                          R"([{"id": 3, "name": "A", "colour": "#123456", "color": "#123456"}])",
+                          "entry 0", "colour"},
+                      BadEntry{"not_object", R"([{"id": 3, "name": "A", "color": "#123456"}, 7])",
+                               "entry 1", "object"}),
+    [](const ::testing::TestParamInfo<BadEntry>& case_info) {
+      return std::string(case_info.param.label);
+    });
 
 TEST(MaterialsJson, MissingFileIsIoError) {
-  EXPECT_THROW(read_materials_json(std::filesystem::path(SHOTPAINT_TEST_TMP) / "no_such_materials.json"),
-               IoError);
+  EXPECT_THROW(
+      read_materials_json(std::filesystem::path(SHOTPAINT_TEST_TMP) / "no_such_materials.json"),
+      IoError);
 }
 
 }  // namespace

@@ -409,6 +409,17 @@ TEST(MeshIoDispatch, MissingFileIsAnIoErrorForEveryFormat) {
       EXPECT_EQ(std::string(e.what()), path.string() + ": cannot open: No such file or directory");
     }
   }
+  // .3mf is handed to the 3MF reader (not rejected as unknown), which words
+  // its own message.
+  const fs::path absent_3mf = scratch("absent.3mf");
+  fs::remove(absent_3mf);
+  try {
+    read_mesh(absent_3mf);
+    ADD_FAILURE() << "no error for " << absent_3mf;
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(absent_3mf.string() + ": cannot open"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(MeshIoDispatch, ReadsTheStanfordBunny) {

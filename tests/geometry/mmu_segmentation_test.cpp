@@ -77,6 +77,17 @@ TEST(MmuSegmentation, SpecialSideAndNestingAreEncoded) {
   const PaintTree tree = {split(2, 1), split(1, 2), leaf(1), leaf(0), leaf(5), leaf(0)};
   EXPECT_EQ(encode_paint_tree(tree), "4092C06");
   expect_same_tree(decode_paint_tree("4092C06", 0), tree);
+  // split3 with states 2, 3, 4, 1: nibbles 0x3, 0x4, 0xC 0x1, 0xC 0x0, 0x8.
+  EXPECT_EQ(encode_paint_tree({split(3, 0), leaf(2), leaf(3), leaf(4), leaf(1)}), "80C1C43");
+}
+
+TEST(MmuSegmentation, MaterialsMapToToolsThroughStates) {
+  EXPECT_EQ(prusa_state_of(0), 0);   // the object's extruder, T0
+  EXPECT_EQ(prusa_state_of(1), 2);   // extruder 2, T1
+  EXPECT_EQ(prusa_state_of(14), 15);
+  EXPECT_THROW(prusa_state_of(15), InvalidInputError);
+  EXPECT_EQ(material_of_prusa_state(1), 0);  // extruder 1 is the base's extruder
+  for (Material m = 0; m < 15; ++m) EXPECT_EQ(material_of_prusa_state(prusa_state_of(m)), m);
 }
 
 // A random tree of up to `depth` levels with states 0..15.
@@ -147,6 +158,24 @@ SubdivisionForest painted_sphere() {
       if (rng() % 3 != 0) forest.set_material(l, static_cast<Material>(rng() % 6));
     });
   }
+  // Merge some pairs back, as erasing does: the structure is then not a plain
+  // sequence of refinements any more.
+  int merges = 0;
+  for (int round = 0; round < 40; ++round) {
+    std::vector<NodeId> leaves;
+    forest.for_each_leaf(static_cast<NodeId>(round % 5), [&](NodeId l) { leaves.push_back(l); });
+    const NodeId parent = forest.node(leaves[rng() % leaves.size()]).parent;
+    if (parent == kNone) continue;
+    const Material m = static_cast<Material>(rng() % 6);
+    for (NodeId p : {parent, forest.partner_of(parent)}) {
+      if (p == kNone || forest.node(p).is_leaf()) continue;
+      for (NodeId c : {forest.node(p).first_child, forest.node(p).first_child + 1}) {
+        if (forest.node(c).is_leaf()) forest.set_material(c, m);
+      }
+    }
+    merges += forest.try_merge(parent);
+  }
+  EXPECT_GT(merges, 5);
   return forest;
 }
 
@@ -159,7 +188,7 @@ TEST(MmuSegmentation, TreeOfForestMirrorsItsSplits) {
   ASSERT_EQ(tree.size(), 3u);
   EXPECT_EQ(tree[0].split_sides, 1);
   EXPECT_EQ(tree[0].special_side, forest.node(0).split_vertex);
-  EXPECT_EQ(tree[1].state, 2);
+  EXPECT_EQ(tree[1].state, 3);  // material 2 prints with extruder 3
   EXPECT_EQ(tree[2].state, 0);
   EXPECT_EQ(mmu_segmentation_of(forest, 0), encode_paint_tree(tree));
   // Triangle 1 (0, 3, 2) is split on its diagonal (edge 0, split vertex 2) but
@@ -169,7 +198,9 @@ TEST(MmuSegmentation, TreeOfForestMirrorsItsSplits) {
   SubdivisionForest plain(flat_grid(1, 1.0));
   EXPECT_EQ(mmu_segmentation_of(plain, 0), "");
   plain.set_material(1, 4);
-  EXPECT_EQ(mmu_segmentation_of(plain, 1), "1C");
+  EXPECT_EQ(mmu_segmentation_of(plain, 1), "2C");  // state 5
+  plain.set_material(1, 15);
+  EXPECT_THROW(mmu_segmentation_of(plain, 1), InvalidInputError);
 }
 
 TEST(MmuSegmentation, OwnTreesAreRebuiltExactly) {
@@ -223,8 +254,8 @@ int check_probes(const SubdivisionForest& forest, double straddle_edge, Expected
 
 TEST(MmuSegmentation, PrusaSlicerFourWaySplitIsResampled) {
   SubdivisionForest forest(right_triangle());
-  // Cells: 0 at v0 (state 1), 1 at v1 (state 2), 2 at v2 (state 3), 3 in the middle (0).
-  const PaintTree tree = decode_paint_tree("480C03", 0);
+  // Cells: 0 at v0 (material 1), 1 at v1 (2), 2 at v2 (3), 3 in the middle (0).
+  const PaintTree tree = {split(3, 0), leaf(2), leaf(3), leaf(4), leaf(1)};
   EXPECT_EQ(apply_paint_trees(forest, {tree}), 1u);
   EXPECT_GT(forest.leaf_count(), 4u);
   const auto expected = [](const Vec3& p) -> Material {
@@ -250,7 +281,7 @@ TEST(MmuSegmentation, FourWaySplitOfAnUnalignedTriangleIsResampled) {
   // The midlines of this triangle are not bisection lines: the borders are
   // approximated by small leaves.
   SubdivisionForest forest(test::single_triangle(8.0));
-  EXPECT_EQ(apply_paint_trees(forest, {decode_paint_tree("480C03", 0)}), 1u);
+  EXPECT_EQ(apply_paint_trees(forest, {{split(3, 0), leaf(2), leaf(3), leaf(4), leaf(1)}}), 1u);
   const auto c = forest.corners(0);
   const auto expected = [&](const Vec3& p) -> Material {
     // Which side of each midline p lies on, in barycentric terms.
@@ -284,10 +315,10 @@ TEST(MmuSegmentation, NonLongestEdgeSplitIsResampled) {
   // Split on the edge opposite v1 (v2-v0, not the longest): (v1, v2, m), (m, v0, v1).
   const PaintTree tree = {split(1, 1), leaf(5), leaf(2)};
   EXPECT_EQ(apply_paint_trees(forest, {tree}), 1u);
-  // The split runs from v1 (4,0) to m = (0,2); below it is state 2.
-  const auto expected = [](const Vec3& p) -> Material { return p.x() + 2 * p.y() < 4 ? 2 : 5; };
-  EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.3, 0.3, 0))).material, 2);
-  EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.3, 3.5, 0))).material, 5);
+  // The split runs from v1 (4,0) to m = (0,2); below it is state 2 (material 1).
+  const auto expected = [](const Vec3& p) -> Material { return p.x() + 2 * p.y() < 4 ? 1 : 4; };
+  EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.3, 0.3, 0))).material, 1);
+  EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.3, 3.5, 0))).material, 4);
   // The finer cell's longest edge is |(0,2)-(4,0)| = 4.47.
   EXPECT_GT(check_probes(forest, 0.25 * std::sqrt(20.0), expected), 500);
 }
@@ -296,7 +327,7 @@ TEST(MmuSegmentation, UniformForeignTreeNeedsNoRefinement) {
   SubdivisionForest forest(right_triangle());
   EXPECT_EQ(apply_paint_trees(forest, {decode_paint_tree("88883", 0)}), 1u);
   EXPECT_EQ(forest.leaf_count(), 1u);
-  EXPECT_EQ(forest.node(0).material, 2);
+  EXPECT_EQ(forest.node(0).material, 1);  // state 2
 }
 
 TEST(MmuSegmentation, ForeignAndOwnTreesMix) {

@@ -23,7 +23,8 @@ fs::path scratch(const std::string& name) { return fs::path(SHOTPAINT_TEST_TMP) 
 
 // Two cubes with awkward coordinates (not short decimals). The first is
 // refined here and there with propagation and painted with several materials;
-// of the second only triangle 14 is painted, with a state beyond 3.
+// of the second only triangle 14 is painted, with the last material that has
+// a PrusaSlicer state (14, state 15).
 SubdivisionForest painted_cube() {
   SubdivisionForest forest(test::concatenate(test::make_cube(Vec3(0.1, -2.0 / 3.0, 1e-3), 10.0 / 3.0),
                                              test::make_cube(Vec3(7.0, 1.0 / 7.0, 0.0), 2.2)));
@@ -36,7 +37,7 @@ SubdivisionForest painted_cube() {
   for (NodeId root = 0; root < 6; ++root) {
     forest.for_each_leaf(root, [&](NodeId l) { forest.set_material(l, static_cast<Material>(rng() % 5)); });
   }
-  forest.set_material(14, 15);
+  forest.set_material(14, 14);
   return forest;
 }
 
@@ -106,7 +107,7 @@ const std::string kSquareObject =
     "<vertex x=\"0\" y=\"0\" z=\"0\"/><vertex x=\"4\" y=\"0\" z=\"0\"/>"
     "<vertex x=\"0\" y=\"4\" z=\"0\"/><vertex x=\"4\" y=\"4\" z=\"0\"/>"
     "</vertices><triangles>"
-    "<triangle v1=\"0\" v2=\"1\" v3=\"2\" slic3rpe:mmu_segmentation=\"480C03\"/>"
+    "<triangle v1=\"0\" v2=\"1\" v3=\"2\" slic3rpe:mmu_segmentation=\"80C1C43\"/>"
     "<triangle v1=\"1\" v2=\"3\" v3=\"2\"/>"
     "</triangles></mesh></object>\n";
 
@@ -154,11 +155,15 @@ TEST(Painted3mf, WritesPrusaSlicerAttributesAndCoreMaterials) {
   const fs::path path = scratch("attributes.3mf");
   write_painted_3mf(path, forest, MaterialTable());
   const std::string model = read_entry(path, "3D/3dmodel.model");
+  // PrusaSlicer's expat rejects a second XML declaration.
+  EXPECT_EQ(model.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<model ", 0), 0u);
+  EXPECT_EQ(model.find("<?xml", 1), std::string::npos);
   EXPECT_NE(model.find("xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\""), std::string::npos);
   EXPECT_NE(model.find("<metadata name=\"slic3rpe:MmPaintingVersion\">1</metadata>"), std::string::npos);
   EXPECT_NE(model.find("slic3rpe:mmu_segmentation=\"" + mmu_segmentation_of(forest, 2) + "\""),
             std::string::npos);
-  EXPECT_NE(model.find("pid=\"1\" p1=\"1\" slic3rpe:mmu_segmentation=\"4\""), std::string::npos);
+  // Material 1 prints with extruder 2: state 2.
+  EXPECT_NE(model.find("pid=\"1\" p1=\"1\" slic3rpe:mmu_segmentation=\"8\""), std::string::npos);
   std::size_t bases = 0;
   for (std::size_t at = model.find("<base "); at != std::string::npos; at = model.find("<base ", at + 1)) ++bases;
   EXPECT_EQ(bases, 16u);
@@ -175,6 +180,7 @@ TEST(Painted3mf, ForeignPrusaSlicerTreeIsReadAndResampled) {
   EXPECT_TRUE(read.trees[1].empty());
   SubdivisionForest forest(read.base);
   EXPECT_EQ(apply_paint_trees(forest, read.trees), 1u);
+  // States 2, 3, 4 at the corners are materials 1, 2, 3.
   EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.5, 0.5, 0))).material, 1);
   EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(3.2, 0.3, 0))).material, 2);
   EXPECT_EQ(forest.node(forest.locate_leaf(0, Vec3(0.3, 3.2, 0))).material, 3);
@@ -270,7 +276,7 @@ TEST(Painted3mf, BrokenFilesGiveOneClearError) {
                      {"no object with id 7"});
 
   std::string bad_paint = good;
-  bad_paint.replace(bad_paint.find("480C03"), 6, "480c03");
+  bad_paint.replace(bad_paint.find("80C1C43"), 7, "80c1C43");
   const fs::path paint_path = package("bad-paint.3mf", bad_paint);
   expect_parse_error(paint_path, {"triangle 0", "slic3rpe:mmu_segmentation", "upper-case"});
   EXPECT_EQ(read_3mf_mesh(paint_path).triangles.size(), 2u);  // geometry alone ignores paint
@@ -283,6 +289,8 @@ TEST(Painted3mf, FailedWriteLeavesNothingBehind) {
   beyond.set_material(0, 20);
   const fs::path path = scratch("beyond.3mf");
   fs::remove(path);
+  EXPECT_THROW(write_painted_3mf(path, beyond, MaterialTable()), InvalidInputError);
+  beyond.set_material(0, 15);  // in the table, but no PrusaSlicer state
   EXPECT_THROW(write_painted_3mf(path, beyond, MaterialTable()), InvalidInputError);
   EXPECT_FALSE(fs::exists(path));
 }

@@ -30,7 +30,12 @@ void expect_closed_and_conforming(const PaintedMesh& mesh, const std::string& wh
 // random strokes, undos and redos (fixed seed, so a failure reproduces).
 TEST(PaintedMesh, TenThousandRandomStrokesKeepAClosedMeshClosed) {
   const TriangleMesh base = test::sphere(1);  // 32 triangles
-  PaintedMesh mesh(base);
+  // Coarser subdivision than the defaults keeps 10,000 strokes fast; the
+  // topology rules do not depend on these factors.
+  BrushOptions options;
+  options.influence_factor = 1.5;
+  options.edge_factor = 0.3;
+  PaintedMesh mesh(base, options);
   const TriangleBvh surface(base);
   std::mt19937 rng(2026);
   std::normal_distribution<double> n(0.0, 1.0);

@@ -9,11 +9,11 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <vector>
 #include <set>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "shotpaint/geometry/errors.h"
 
@@ -28,7 +28,8 @@ double min_angle_deg(const TriangleMesh& mesh) {
     for (int i = 0; i < 3; ++i) {
       const Vec3 e1 = mesh.positions[t[(i + 1) % 3]] - mesh.positions[t[i]];
       const Vec3 e2 = mesh.positions[t[(i + 2) % 3]] - mesh.positions[t[i]];
-      best = std::min(best, std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0)) * 180.0 / kPi);
+      best = std::min(best, std::acos(std::clamp(e1.normalized().dot(e2.normalized()), -1.0, 1.0)) *
+                                180.0 / kPi);
     }
   }
   return best;
@@ -39,13 +40,15 @@ Vec3 corner(const TriangleMesh& m, const Tri& t, int i) { return m.positions[t[i
 double total_area(const TriangleMesh& m) {
   double area = 0.0;
   for (const Tri& t : m.triangles)
-    area += 0.5 * (corner(m, t, 1) - corner(m, t, 0)).cross(corner(m, t, 2) - corner(m, t, 0)).norm();
+    area +=
+        0.5 * (corner(m, t, 1) - corner(m, t, 0)).cross(corner(m, t, 2) - corner(m, t, 0)).norm();
   return area;
 }
 
 double signed_volume(const TriangleMesh& m) {
   double volume = 0.0;
-  for (const Tri& t : m.triangles) volume += corner(m, t, 0).dot(corner(m, t, 1).cross(corner(m, t, 2))) / 6.0;
+  for (const Tri& t : m.triangles)
+    volume += corner(m, t, 0).dot(corner(m, t, 1).cross(corner(m, t, 2))) / 6.0;
   return volume;
 }
 
@@ -68,13 +71,15 @@ double diagonal(const TriangleMesh& m) { return bounding_box(m).diagonal(); }
 // barycentric coordinates of the plane projection, otherwise nearest edge.
 double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   auto segment = [&](const Vec3& s, const Vec3& e) {
-    const double t = std::clamp((p - s).dot(e - s) / std::max((e - s).squaredNorm(), 1e-300), 0.0, 1.0);
+    const double t =
+        std::clamp((p - s).dot(e - s) / std::max((e - s).squaredNorm(), 1e-300), 0.0, 1.0);
     return (p - (s + t * (e - s))).norm();
   };
   const Vec3 n = (b - a).cross(c - a);
   if (n.squaredNorm() > 0.0) {
     const Vec3 q = p - n.dot(p - a) / n.squaredNorm() * n;
-    const double wa = (b - q).cross(c - q).dot(n), wb = (c - q).cross(a - q).dot(n), wc = (a - q).cross(b - q).dot(n);
+    const double wa = (b - q).cross(c - q).dot(n), wb = (c - q).cross(a - q).dot(n),
+                 wc = (a - q).cross(b - q).dot(n);
     if (wa >= 0 && wb >= 0 && wc >= 0) return (p - q).norm();
   }
   return std::min({segment(a, b), segment(b, c), segment(c, a)});
@@ -82,12 +87,15 @@ double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const V
 
 double distance_to_mesh(const Vec3& p, const TriangleMesh& m) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Tri& t : m.triangles) best = std::min(best, distance_to_triangle(p, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2)));
+  for (const Tri& t : m.triangles)
+    best =
+        std::min(best, distance_to_triangle(p, corner(m, t, 0), corner(m, t, 1), corner(m, t, 2)));
   return best;
 }
 
 // Largest distance from vertices and centroids of every `step`-th triangle of `from` to `to`.
-double brute_force_deviation(const TriangleMesh& from, const TriangleMesh& to, std::size_t step = 1) {
+double brute_force_deviation(const TriangleMesh& from, const TriangleMesh& to,
+                             std::size_t step = 1) {
   double worst = 0.0;
   for (std::size_t i = 0; i < from.triangles.size(); i += step) {
     const Tri& t = from.triangles[i];
@@ -114,7 +122,9 @@ TriangleMesh sheared_grid(int nx, int ny, const Vec3& origin, const Vec3& u, con
 }
 
 // Unit-square grid in z = 0 with every cell cut along the same diagonal.
-TriangleMesh square_grid(int n) { return sheared_grid(n, n, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY()); }
+TriangleMesh square_grid(int n) {
+  return sheared_grid(n, n, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
+}
 
 // Closed cylinder with stacked rings whose side rows connect vertex i below to
 // vertex i + twist above: skewed quads cut along their long diagonals; fan caps.
@@ -123,9 +133,12 @@ TriangleMesh twisted_cylinder(int segments, int rows, int twist, double radius, 
   for (int j = 0; j <= rows; ++j)
     for (int i = 0; i < segments; ++i) {
       const double angle = 2.0 * kPi * i / segments;
-      m.positions.push_back({radius * std::cos(angle), radius * std::sin(angle), height * j / rows});
+      m.positions.push_back(
+          {radius * std::cos(angle), radius * std::sin(angle), height * j / rows});
     }
-  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * segments + ((i % segments) + segments) % segments); };
+  auto id = [&](int i, int j) {
+    return static_cast<std::uint32_t>(j * segments + ((i % segments) + segments) % segments);
+  };
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < segments; ++i) {
       m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1 + twist, j + 1)});
@@ -181,7 +194,8 @@ TriangleMesh domino_cube(int k) {
 TriangleMesh bent_rhombus(double bend_deg) {
   const double bend = bend_deg * kPi / 180.0;
   TriangleMesh m;
-  m.positions = {{-1, 0, 0}, {1, 0, 0}, {0, 0.2, 0}, {0, -0.2 * std::cos(bend), 0.2 * std::sin(bend)}};
+  m.positions = {
+      {-1, 0, 0}, {1, 0, 0}, {0, 0.2, 0}, {0, -0.2 * std::cos(bend), 0.2 * std::sin(bend)}};
   m.triangles = {{0, 1, 2}, {1, 0, 3}};
   return m;
 }
@@ -205,9 +219,11 @@ TriangleMesh load_obj(const std::string& path) {
       std::string item;
       while (ss >> item) {
         const long index = std::stol(item.substr(0, item.find('/')));
-        poly.push_back(static_cast<std::uint32_t>(index > 0 ? index - 1 : static_cast<long>(m.positions.size()) + index));
+        poly.push_back(static_cast<std::uint32_t>(
+            index > 0 ? index - 1 : static_cast<long>(m.positions.size()) + index));
       }
-      for (std::size_t i = 2; i < poly.size(); ++i) m.triangles.push_back({poly[0], poly[i - 1], poly[i]});
+      for (std::size_t i = 2; i < poly.size(); ++i)
+        m.triangles.push_back({poly[0], poly[i - 1], poly[i]});
     }
   }
   return m;
@@ -232,12 +248,15 @@ TEST(PreprocessTest, FlipsThinTrianglesOnTiltedPlane) {
   EXPECT_EQ(mesh.triangles.size(), before.triangles.size());
   EXPECT_NEAR(report.min_angle_before_deg, thin_angle, 1e-9);
   EXPECT_NEAR(report.min_angle_after_deg, min_angle_deg(mesh), 1e-9);
-  // Cutting every cell along its short diagonal gives atan(0.3 / 0.9); flips never lower the minimum.
+  // Cutting every cell along its short diagonal gives atan(0.3 / 0.9); flips never lower the
+  // minimum.
   EXPECT_GE(report.min_angle_after_deg, std::atan2(0.3, 0.9) * 180.0 / kPi - 1e-9);
   EXPECT_NEAR(total_area(mesh), total_area(before), 1e-12 * total_area(before));
-  for (const Vec3& p : mesh.positions) EXPECT_NEAR((p - before.positions[0]).dot(normal), 0.0, 1e-12);
+  for (const Vec3& p : mesh.positions)
+    EXPECT_NEAR((p - before.positions[0]).dot(normal), 0.0, 1e-12);
   for (const Tri& t : mesh.triangles) {
-    const Vec3 n = (corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0));
+    const Vec3 n =
+        (corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0));
     EXPECT_GT(n.normalized().dot(normal), 1.0 - 1e-9);  // no folded triangle
   }
   EXPECT_LE(report.max_surface_deviation, 1e-9 * diagonal(before));
@@ -284,7 +303,8 @@ TEST(PreprocessTest, ClosedCylinderStaysClosedWithinTolerance) {
 
     const double limit = tolerance * diagonal(before);
     EXPECT_TRUE(is_closed_and_oriented(mesh));
-    EXPECT_EQ(mesh.positions.size() + mesh.triangles.size() - 3 * mesh.triangles.size() / 2, 2u);  // Euler: sphere
+    EXPECT_EQ(mesh.positions.size() + mesh.triangles.size() - 3 * mesh.triangles.size() / 2,
+              2u);  // Euler: sphere
     EXPECT_LE(report.max_surface_deviation, limit);
     EXPECT_LE(brute_force_deviation(mesh, before), limit * (1 + 1e-9));
     EXPECT_LE(brute_force_deviation(before, mesh), limit * (1 + 1e-9));
@@ -345,7 +365,10 @@ TEST(PreprocessTest, TinyInteriorEdgeOnFlatRegionIsCollapsed) {
   EXPECT_EQ(present(before.positions[moved]) + present(before.positions[neighbor]), 1);
   for (const Vec3& p : mesh.positions) EXPECT_EQ(p.z(), 0.0);
   for (const Tri& t : mesh.triangles)
-    EXPECT_GT((corner(mesh, t, 1) - corner(mesh, t, 0)).cross(corner(mesh, t, 2) - corner(mesh, t, 0)).z(), 0.0);
+    EXPECT_GT((corner(mesh, t, 1) - corner(mesh, t, 0))
+                  .cross(corner(mesh, t, 2) - corner(mesh, t, 0))
+                  .z(),
+              0.0);
 }
 
 TEST(PreprocessTest, TinyBoundaryEdgeIsKept) {
@@ -355,6 +378,20 @@ TEST(PreprocessTest, TinyBoundaryEdgeIsKept) {
   const PreprocessReport report = preprocess_mesh(mesh);
   EXPECT_EQ(report.edges_collapsed, 0u);
   EXPECT_EQ(mesh.positions.size(), before.positions.size());
+  EXPECT_NEAR(total_area(mesh), total_area(before), 1e-12 * total_area(before));
+}
+
+TEST(PreprocessTest, InteriorVertexCollapsesOntoBoundaryVertex) {
+  TriangleMesh mesh = square_grid(6);
+  const std::uint32_t interior = 1 * 7 + 3, outline = 3;
+  mesh.positions[interior] = Vec3(3.0, 0.02, 0.0);
+  const TriangleMesh before = mesh;
+  const PreprocessReport report = preprocess_mesh(mesh);
+  EXPECT_EQ(report.edges_collapsed, 1u);
+  EXPECT_EQ(mesh.triangles.size(), before.triangles.size() - 2);
+  EXPECT_EQ(std::count(mesh.positions.begin(), mesh.positions.end(), before.positions[outline]), 1);
+  EXPECT_EQ(std::count(mesh.positions.begin(), mesh.positions.end(), before.positions[interior]),
+            0);
   EXPECT_NEAR(total_area(mesh), total_area(before), 1e-12 * total_area(before));
 }
 

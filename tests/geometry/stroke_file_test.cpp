@@ -23,13 +23,14 @@ std::filesystem::path write_text(const std::string& name, const std::string& con
 constexpr const char* kGoodLine = R"({"stroke": 0, "t": 0.0, "p": [0, 0, 0], "r": 1.0, "m": 1})";
 
 TEST(StrokeFileRead, ParsesStrokesAndSamples) {
-  const auto path = write_text("strokes_good.jsonl",
-                               "{\"stroke\": 7, \"t\": 0.0, \"p\": [1, 2, 3], \"r\": 2.0, \"m\": 1}\n"
-                               "{\"stroke\": 7, \"t\": 0.5, \"p\": [1.5, 2, 3], \"r\": 2.5, \"m\": 1, "
-                               "\"n\": [0, 0, -2]}\n"
-                               "\n"
-                               "   \r\n"
-                               "{\"m\": 15, \"r\": 0.25, \"p\": [-1e3, 0.125, 4], \"t\": 3, \"stroke\": 2}\r\n");
+  const auto path =
+      write_text("strokes_good.jsonl",
+                 "{\"stroke\": 7, \"t\": 0.0, \"p\": [1, 2, 3], \"r\": 2.0, \"m\": 1}\n"
+                 "{\"stroke\": 7, \"t\": 0.5, \"p\": [1.5, 2, 3], \"r\": 2.5, \"m\": 1, "
+                 "\"n\": [0, 0, -2]}\n"
+                 "\n"
+                 "   \r\n"
+                 "{\"m\": 15, \"r\": 0.25, \"p\": [-1e3, 0.125, 4], \"t\": 3, \"stroke\": 2}\r\n");
   const std::vector<Stroke> strokes = read_strokes_jsonl(path);
   ASSERT_EQ(strokes.size(), 2u);
   EXPECT_EQ(strokes[0].id, 7);
@@ -71,9 +72,10 @@ TEST(StrokeFileRead, MissingTimeDefaultsToIndexWithinStroke) {
 }
 
 TEST(StrokeFileRead, ExtremeForceDirectionsStillNormalise) {
-  const auto path = write_text("strokes_extreme_n.jsonl",
-                               "{\"stroke\": 0, \"p\": [0, 0, 0], \"r\": 1, \"m\": 1, \"n\": [1e-320, 0, 0]}\n"
-                               "{\"stroke\": 0, \"p\": [0, 0, 0], \"r\": 1, \"m\": 1, \"n\": [1e308, -1e308, 0]}\n");
+  const auto path = write_text(
+      "strokes_extreme_n.jsonl",
+      "{\"stroke\": 0, \"p\": [0, 0, 0], \"r\": 1, \"m\": 1, \"n\": [1e-320, 0, 0]}\n"
+      "{\"stroke\": 0, \"p\": [0, 0, 0], \"r\": 1, \"m\": 1, \"n\": [1e308, -1e308, 0]}\n");
   const std::vector<Stroke> strokes = read_strokes_jsonl(path);
   ASSERT_EQ(strokes.size(), 1u);
   ASSERT_EQ(strokes[0].samples.size(), 2u);
@@ -107,7 +109,8 @@ TEST_P(StrokeFileBadInput, ParseErrorNamesTheLine) {
   } catch (const ParseError& error) {
     EXPECT_EQ(error.file(), path.string());
     EXPECT_EQ(error.where(), "line " + std::to_string(bad.line)) << error.what();
-    EXPECT_NE(std::string(error.what()).find("line " + std::to_string(bad.line)), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("line " + std::to_string(bad.line)),
+              std::string::npos);
     EXPECT_NE(std::string(error.what()).find(bad.fragment), std::string::npos) << error.what();
   }
 }
@@ -115,48 +118,65 @@ TEST_P(StrokeFileBadInput, ParseErrorNamesTheLine) {
 // A file of good lines (stroke 0) with `bad` as line `at` (1-based).
 std::string with_bad_line(const std::string& bad, int at, int total = 4) {
   std::string content;
-  for (int line = 1; line <= total; ++line) content += (line == at ? bad : std::string(kGoodLine)) + "\n";
+  for (int line = 1; line <= total; ++line)
+    content += (line == at ? bad : std::string(kGoodLine)) + "\n";
   return content;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, StrokeFileBadInput,
     ::testing::Values(
-        BadLine{"malformed", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1)", 3), 3, "malformed JSON"},
-        BadLine{"nan_literal", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": NaN, "m": 1})", 2), 2,
+        BadLine{"malformed", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1)", 3), 3,
                 "malformed JSON"},
-        BadLine{"huge_exponent", with_bad_line(R"({"stroke": 0, "p": [0, 1e999, 0], "r": 1, "m": 1})", 4), 4,
+        BadLine{"nan_literal",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": NaN, "m": 1})", 2), 2,
+                "malformed JSON"},
+        BadLine{"huge_exponent",
+                with_bad_line(R"({"stroke": 0, "p": [0, 1e999, 0], "r": 1, "m": 1})", 4), 4,
                 "number out of range: '1e999'"},
-        BadLine{"huge_radius", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": -1e999, "m": 1})", 1), 1,
+        BadLine{"huge_radius",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": -1e999, "m": 1})", 1), 1,
                 "number out of range: '-1e999'"},
-        BadLine{"string_number", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": "2.0", "m": 1})", 2), 2,
+        BadLine{"string_number",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": "2.0", "m": 1})", 2), 2,
                 "\"r\" must be a number"},
-        BadLine{"string_coordinate", with_bad_line(R"({"stroke": 0, "p": [0, "0", 0], "r": 1, "m": 1})", 3), 3,
+        BadLine{"string_coordinate",
+                with_bad_line(R"({"stroke": 0, "p": [0, "0", 0], "r": 1, "m": 1})", 3), 3,
                 "\"p\" must be a number"},
-        BadLine{"short_position", with_bad_line(R"({"stroke": 0, "p": [0, 0], "r": 1, "m": 1})", 2), 2,
-                "list of 3 numbers"},
-        BadLine{"radius_zero", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 0, "m": 1})", 3), 3, "> 0"},
-        BadLine{"radius_negative", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": -0.5, "m": 1})", 4), 4,
-                "> 0"},
-        BadLine{"material_16", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 16})", 2), 2,
+        BadLine{"short_position", with_bad_line(R"({"stroke": 0, "p": [0, 0], "r": 1, "m": 1})", 2),
+                2, "list of 3 numbers"},
+        BadLine{"radius_zero", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 0, "m": 1})", 3),
+                3, "> 0"},
+        BadLine{"radius_negative",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": -0.5, "m": 1})", 4), 4, "> 0"},
+        BadLine{"material_16",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 16})", 2), 2,
                 "unknown material 16"},
-        BadLine{"material_negative", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": -1})", 2), 2,
+        BadLine{"material_negative",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": -1})", 2), 2,
                 "unknown material -1"},
-        BadLine{"material_fraction", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1.5})", 2), 2,
+        BadLine{"material_fraction",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1.5})", 2), 2,
                 "integer"},
-        BadLine{"zero_force", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "n": [0, 0, 0]})", 3),
-                3, "must not be zero"},
-        BadLine{"force_not_finite",
-                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "n": [0, 1e999, 0]})", 2), 2,
-                "number out of range"},
+        BadLine{
+            "zero_force",
+            with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "n": [0, 0, 0]})", 3), 3,
+            "must not be zero"},
+        BadLine{
+            "force_not_finite",
+            with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "n": [0, 1e999, 0]})",
+                          2),
+            2, "number out of range"},
         BadLine{"missing_position", with_bad_line(R"({"stroke": 0, "r": 1, "m": 1})", 2), 2,
                 "missing field \"p\""},
         BadLine{"missing_stroke", with_bad_line(R"({"p": [0, 0, 0], "r": 1, "m": 1})", 1), 1,
                 "missing field \"stroke\""},
-        BadLine{"stroke_not_integer", with_bad_line(R"({"stroke": "a", "p": [0, 0, 0], "r": 1, "m": 1})", 2), 2,
+        BadLine{"stroke_not_integer",
+                with_bad_line(R"({"stroke": "a", "p": [0, 0, 0], "r": 1, "m": 1})", 2), 2,
                 "\"stroke\" must be an integer"},
         BadLine{"not_object", with_bad_line("[0, 1, 2]", 2), 2, "object"},
-        BadLine{"unknown_field", with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "q": 2})", 2), 2,
+        BadLine{"unknown_field",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "q": 2})", 2), 2,
                 "unknown field \"q\""},
         BadLine{"time_decreases",
                 std::string(R"({"stroke": 0, "t": 1.0, "p": [0, 0, 0], "r": 1, "m": 1})") + "\n" +
@@ -168,9 +188,12 @@ INSTANTIATE_TEST_SUITE_P(
                 4, "reappears"},
         // Blank lines are skipped but still counted.
         BadLine{"after_blank_lines",
-                std::string(kGoodLine) + "\n\n  \n" + R"({"stroke": 0, "p": [0, 0, 0], "r": 0, "m": 1})" + "\n",
+                std::string(kGoodLine) + "\n\n  \n" +
+                    R"({"stroke": 0, "p": [0, 0, 0], "r": 0, "m": 1})" + "\n",
                 4, "> 0"}),
-    [](const ::testing::TestParamInfo<BadLine>& case_info) { return std::string(case_info.param.label); });
+    [](const ::testing::TestParamInfo<BadLine>& case_info) {
+      return std::string(case_info.param.label);
+    });
 
 TEST(StrokeFileWrite, RoundTripIsExact) {
   std::vector<Stroke> strokes(3);
@@ -228,10 +251,12 @@ TEST(StrokeFileWrite, RejectsSamplesTheReaderWouldRejectAndLeavesNoFile) {
   StrokeSample not_finite = good;
   not_finite.position.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(write_strokes_jsonl(path, {Stroke{0, {not_finite}}}), InvalidInputError);
-  EXPECT_THROW(write_strokes_jsonl(path, {Stroke{0, {good}}, Stroke{0, {good}}}), InvalidInputError);
+  EXPECT_THROW(write_strokes_jsonl(path, {Stroke{0, {good}}, Stroke{0, {good}}}),
+               InvalidInputError);
   EXPECT_FALSE(std::filesystem::exists(path));
 
-  EXPECT_THROW(write_strokes_jsonl(tmp_path("no_such_folder") / "s.jsonl", {Stroke{0, {good}}}), IoError);
+  EXPECT_THROW(write_strokes_jsonl(tmp_path("no_such_folder") / "s.jsonl", {Stroke{0, {good}}}),
+               IoError);
 }
 
 }  // namespace

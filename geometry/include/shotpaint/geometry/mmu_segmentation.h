@@ -25,7 +25,15 @@ std::string encode_paint_tree(const PaintTree& tree);
 // Throws ParseError(where = "triangle N") on a bad digit, truncation or a state > 15.
 PaintTree decode_paint_tree(std::string_view text, std::size_t triangle_index);
 
-// The tree of one base triangle of the forest (only one-split nodes occur).
+// Material m prints with tool T<m>: the base (0) is PrusaSlicer's state 0, the
+// object's own extruder (extruder 1 = T0); paint m is state m + 1 (extruder
+// m + 1 = T<m>). prusa_state_of throws InvalidInputError for m > 14, which has
+// no state. Reading, states 0 and 1 both mean extruder 1, the base.
+Material prusa_state_of(Material material);
+Material material_of_prusa_state(Material state);
+
+// The tree of one base triangle of the forest (only one-split nodes occur),
+// leaf states from prusa_state_of.
 PaintTree paint_tree_of(const SubdivisionForest& forest, NodeId root);
 // An unpainted, unsplit triangle needs no attribute: returns "" for it.
 std::string mmu_segmentation_of(const SubdivisionForest& forest, NodeId root);
@@ -35,7 +43,8 @@ std::string mmu_segmentation_of(const SubdivisionForest& forest, NodeId root);
 // conforming longest-edge trees and are rebuilt exactly; any other split
 // layout (PrusaSlicer's own T-junction trees) is resampled: the forest is
 // refined where the tree is finer and each leaf takes the state found at its
-// centroid. Returns the number of trees that had to be resampled.
+// centroid. Leaf materials come from material_of_prusa_state. Returns the
+// number of trees that had to be resampled.
 std::size_t apply_paint_trees(SubdivisionForest& forest, const std::vector<PaintTree>& trees);
 
 }  // namespace shotpaint

@@ -21,7 +21,8 @@ struct Painted3mf {
   std::vector<PaintTree> trees;  // one per base triangle
 };
 
-// Writes atomically (nothing is left behind on failure). Throws IoError.
+// Writes atomically (nothing is left behind on failure). Throws IoError, or
+// InvalidInputError when a leaf has material 15 or more (no PrusaSlicer state).
 void write_painted_3mf(const std::filesystem::path& path, const SubdivisionForest& forest,
                        const MaterialTable& materials);
 

@@ -25,6 +25,9 @@ struct BrushOptions {
   // R_tool of it.
   double contact_factor = 0.5;
   std::size_t undo_steps = 500;
+  // Within a stroke, merge-back runs every this many samples (and always at
+  // the stroke's end): checking every sample costs more than it saves.
+  std::size_t merge_interval = 8;
 };
 
 struct SampleResult {
@@ -75,6 +78,7 @@ class PaintedMesh {
   Vec3 surface_normal(const SurfaceHit& hit) const;
   void validate(const StrokeSample& sample) const;
   void queue_merge_candidates();
+  void enqueue(NodeId id);
   std::size_t merge_outside(const std::optional<Capsule>& keep);
 
   std::unique_ptr<TriangleMesh> base_;  // stable address for the BVH
@@ -87,9 +91,11 @@ class PaintedMesh {
   bool stroke_open_ = false;
   std::vector<ForestEdit>* stroke_log_ = nullptr;
   std::size_t log_scanned_ = 0;
+  std::size_t samples_since_merge_ = 0;
   std::optional<Contact> previous_;
   std::optional<Capsule> previous_influence_;
   std::vector<NodeId> merge_candidates_;
+  std::vector<std::uint8_t> queued_;  // per node: already in merge_candidates_
   std::vector<std::uint32_t> roots_scratch_;
   std::vector<NodeId> leaves_scratch_;
 };

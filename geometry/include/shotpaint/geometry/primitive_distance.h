@@ -35,9 +35,8 @@ struct Capsule {
   bool contains(const Vec3& p) const {
     return point_segment_distance_squared(p, start, end) < radius * radius;
   }
-  bool meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
-    return segment_triangle_distance_squared(start, end, a, b, c) <= radius * radius;
-  }
+  // Exact; cheap tests (a corner inside, a bounding sphere outside) go first.
+  bool meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const;
   Box3 bounds() const {
     Box3 box;
     box.extend(start.cwiseMin(end) - Vec3::Constant(radius));
