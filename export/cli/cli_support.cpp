@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <string>
 
+#include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
 #include "shotpaint/geometry/mesh_io.h"
 #include "shotpaint/geometry/mesh_report.h"
@@ -37,13 +38,18 @@ LoadedPart load_part(const std::filesystem::path& path, const BrushOptions& opti
   return part;
 }
 
-SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes) {
+SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes,
+                           const std::string& source) {
   SessionStats stats;
   const bool tty = ::isatty(STDERR_FILENO);
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     mesh.begin_stroke();
     for (const StrokeSample& s : strokes[i].samples) {
-      stats.samples_in_contact += mesh.add_sample(s).contact;
+      try {
+        stats.samples_in_contact += mesh.add_sample(s).contact;
+      } catch (const InvalidInputError& e) {
+        throw InvalidInputError(source + ": line " + std::to_string(s.line) + ": " + e.what());
+      }
       ++stats.samples;
     }
     mesh.end_stroke();

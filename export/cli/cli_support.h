@@ -32,8 +32,10 @@ struct SessionStats {
   std::size_t samples_in_contact = 0;
 };
 
-// Paints every stroke; shows progress on stderr when it is a terminal.
-SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes);
+// Paints every stroke; shows progress on stderr when it is a terminal. A
+// sample the kernel rejects is reported with `source` and its line.
+SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes,
+                           const std::string& source = "strokes");
 
 // The JSON report used by `info --json` and printed in words by the others.
 nlohmann::json describe(const PaintedMesh& mesh, const MaterialTable& materials);

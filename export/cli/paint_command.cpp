@@ -39,7 +39,7 @@ void run_paint(const PaintArgs& a) {
   }
   if (!a.materials.empty()) part.materials = read_materials_json(a.materials);
   const std::size_t before = part.mesh->forest().leaf_count();
-  const SessionStats stats = paint_session(*part.mesh, strokes);
+  const SessionStats stats = paint_session(*part.mesh, strokes, a.strokes);
   write_painted_3mf(a.output, part.mesh->forest(), part.materials);
   if (!a.ply.empty()) write_colored_ply(a.ply, extract_leaf_mesh(part.mesh->forest()), part.materials);
   nlohmann::json report = describe(*part.mesh, part.materials);

@@ -172,6 +172,7 @@ std::vector<Stroke> read_strokes_jsonl(const std::filesystem::path& path) {
                    std::to_string(stroke.samples.back().t) + " to " + std::to_string(sample.t) +
                    ")");
     }
+    sample.line = line;
     stroke.samples.push_back(sample);
     current_last_line = line;
   }

@@ -20,6 +20,7 @@ struct StrokeSample {
   double radius = 0.0;
   Material material = 0;
   std::optional<Vec3> force_direction;  // unit length when present
+  std::size_t line = 0;                 // line it was read from (0: not from a file), for messages
 };
 
 struct Stroke {
