@@ -10,13 +10,7 @@
 namespace shotpaint {
 namespace {
 
-StrokeSample at(const Vec3& p, double r, Material m) {
-  StrokeSample s;
-  s.position = p;
-  s.radius = r;
-  s.material = m;
-  return s;
-}
+using test::sample_at;
 
 TEST(MergeBack, OverpaintingEverythingWithOneMaterialRestoresTheBaseTriangles) {
   const TriangleMesh base = test::sphere(2);  // 128 triangles
@@ -26,13 +20,13 @@ TEST(MergeBack, OverpaintingEverythingWithOneMaterialRestoresTheBaseTriangles) {
   // Detailed paint first, so there is plenty to merge later.
   for (int i = 0; i < 40; ++i) {
     const Vec3 p = test::on_surface(base, Vec3(n(rng), n(rng), n(rng)).normalized());
-    mesh.paint_stroke(Stroke{i, {at(p, 0.08, static_cast<Material>(1 + i % 3))}});
+    mesh.paint_stroke(Stroke{i, {sample_at(p, 0.08, static_cast<Material>(1 + i % 3))}});
   }
   ASSERT_GT(mesh.forest().leaf_count(), 10 * base.triangles.size());
   // Then cover the whole sphere with material 4 using big dabs.
   for (int i = 0; i < 400; ++i) {
     const Vec3 p = test::on_surface(base, Vec3(n(rng), n(rng), n(rng)).normalized());
-    mesh.paint_stroke(Stroke{100 + i, {at(p, 0.9, 4)}});
+    mesh.paint_stroke(Stroke{100 + i, {sample_at(p, 0.9, 4)}});
   }
   const auto areas = mesh.material_areas();
   double total = 0;

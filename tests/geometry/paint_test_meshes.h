@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "shotpaint/geometry/leaf_mesh.h"
+#include "shotpaint/geometry/stroke_file.h"
 #include "shotpaint/geometry/subdivision_forest.h"
 #include "shotpaint/geometry/triangle_bvh.h"
 #include "shotpaint/geometry/triangle_mesh.h"
@@ -85,6 +86,15 @@ inline TriangleMesh sphere(int levels) {
     m.triangles = std::move(next);
   }
   return m;
+}
+
+// A brush sample at p (force direction left to the surface normal).
+inline StrokeSample sample_at(const Vec3& p, double radius, Material material) {
+  StrokeSample s;
+  s.position = p;
+  s.radius = radius;
+  s.material = material;
+  return s;
 }
 
 // The point of the mesh's surface closest to p.

@@ -10,13 +10,7 @@
 namespace shotpaint {
 namespace {
 
-StrokeSample at(const Vec3& p, double r, Material m) {
-  StrokeSample s;
-  s.position = p;
-  s.radius = r;
-  s.material = m;
-  return s;
-}
+using test::sample_at;
 
 void expect_closed_and_conforming(const PaintedMesh& mesh, const std::string& when) {
   const LeafMesh leaves = extract_leaf_mesh(mesh.forest());
@@ -53,7 +47,7 @@ TEST(PaintedMesh, TenThousandRandomStrokesKeepAClosedMeshClosed) {
       const double r = radius(rng);
       const Material m = static_cast<Material>(rng() % 4);
       for (int k = 0, count = 1 + static_cast<int>(rng() % 3); k < count; ++k) {
-        s.samples.push_back(at(surface.closest_point(p).point, r, m));
+        s.samples.push_back(sample_at(surface.closest_point(p).point, r, m));
         p = (p + r * Vec3(n(rng), n(rng), n(rng))).normalized();
       }
       mesh.paint_stroke(s);
@@ -74,13 +68,13 @@ TEST(PaintedMesh, RejectsBadSamplesWithoutChangingAnything) {
   const SubdivisionForest before = mesh.forest();
   const Vec3 p(2, 2, 0);
   for (double r : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity(), 1e6, 1e-9}) {
-    EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, r, 1)}}), InvalidInputError) << r;
+    EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, r, 1)}}), InvalidInputError) << r;
   }
-  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, 1.0, 16)}}), InvalidInputError);
-  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(Vec3(2, std::nan(""), 0), 1.0, 1)}}),
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, 1.0, 16)}}), InvalidInputError);
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(Vec3(2, std::nan(""), 0), 1.0, 1)}}),
                InvalidInputError);
   // A bad sample in the middle of a stroke takes back the samples before it.
-  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {at(p, 0.5, 1), at(p, -0.5, 1)}}), InvalidInputError);
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, 0.5, 1), sample_at(p, -0.5, 1)}}), InvalidInputError);
   EXPECT_TRUE(mesh.forest() == before);
   EXPECT_EQ(mesh.history().undo_count(), 0u);
 }
@@ -97,10 +91,10 @@ TEST(PaintedMesh, RejectsBadOptions) {
 TEST(PaintedMesh, MemoryFollowsDetailNotHistory) {
   // Painting the same spot over and over must not grow the mesh.
   PaintedMesh mesh(test::flat_grid(8, 8.0));
-  mesh.paint_stroke(Stroke{0, {at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  mesh.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   const std::size_t after_first = mesh.forest().leaf_count();
-  for (int i = 1; i < 50; ++i) mesh.paint_stroke(Stroke{i, {at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
-  mesh.paint_stroke(Stroke{99, {at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  for (int i = 1; i < 50; ++i) mesh.paint_stroke(Stroke{i, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
+  mesh.paint_stroke(Stroke{99, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   EXPECT_EQ(mesh.forest().leaf_count(), after_first);
 }
 

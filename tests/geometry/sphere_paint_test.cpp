@@ -8,13 +8,7 @@
 namespace shotpaint {
 namespace {
 
-StrokeSample sample_at(const Vec3& p, double r, Material m) {
-  StrokeSample s;
-  s.position = p;
-  s.radius = r;
-  s.material = m;
-  return s;
-}
+using test::sample_at;
 
 Stroke dab(const Vec3& p, double r, Material m) { return Stroke{0, {sample_at(p, r, m)}}; }
 
