@@ -2,7 +2,10 @@
 // edges are 10, 100 or 1000 times R_tool. Local subdivision should only visit
 // leaves meeting the influence region, so the cost and the leaves created must
 // not grow with the triangle's size. The fresh one-triangle PaintedMesh each
-// iteration needs is built outside the timed region and reported separately.
+// iteration needs is built outside the timed region and reported separately;
+// its arrays start empty, so the dab also pays for growing them. The "warm"
+// variant paints the same dab on one mesh and undoes it between iterations,
+// so the arrays keep their capacity: the cost of the algorithm alone.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -52,7 +55,44 @@ void BM_HugeTriangleDab(benchmark::State& state) {
   state.counters["construct_us"] = construct_us / double(state.iterations());
 }
 
+void BM_HugeTriangleDabWarm(benchmark::State& state) {
+  constexpr double kRadius = 1.0;
+  const TriangleMesh triangle = equilateral_triangle(double(state.range(0)) * kRadius);
+  StrokeSample dab;
+  dab.position = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
+  dab.radius = kRadius;
+  dab.material = 1;
+  PaintedMesh painted(triangle);
+  const auto paint_dab = [&] {
+    painted.begin_stroke();
+    const SampleResult result = painted.add_sample(dab);
+    painted.end_stroke();
+    return result;
+  };
+  paint_dab();  // grows the arrays once, untimed
+  if (!painted.undo()) state.SkipWithError("the dab left no undo step");
+
+  std::size_t leaves_created = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const SampleResult result = paint_dab();
+    const auto end = std::chrono::steady_clock::now();
+    state.SetIterationTime(elapsed_us(start, end) * 1e-6);
+    leaves_created = result.leaves_added;
+    painted.undo();
+  }
+  state.counters["leaves_created"] = double(leaves_created);
+}
+
 BENCHMARK(BM_HugeTriangleDab)
+    ->ArgName("edge_over_r")
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Iterations(200)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HugeTriangleDabWarm)
     ->ArgName("edge_over_r")
     ->Arg(10)
     ->Arg(100)

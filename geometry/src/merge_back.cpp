@@ -5,9 +5,16 @@ namespace {
 
 bool meets(const SubdivisionForest& forest, NodeId id, const Capsule& region) {
   const auto c = forest.corners(id);
-  // Cheap accept first: most deferred nodes sit well inside the region.
-  if (region.contains(c[0])) return true;
-  return region.meets_triangle(c[0], c[1], c[2]);
+  return region.may_meet_triangle(c[0], c[1], c[2]);
+}
+
+// Both children are leaves of one material: the cheap half of try_merge, so
+// that families that cannot merge now are dropped before any region test
+// (they are queued again when a child changes).
+bool children_uniform(const SubdivisionForest& forest, const ForestNode& n) {
+  const ForestNode& c0 = forest.node(n.first_child);
+  const ForestNode& c1 = forest.node(n.first_child + 1);
+  return c0.is_leaf() && c1.is_leaf() && c0.material == c1.material;
 }
 
 }  // namespace
@@ -20,7 +27,7 @@ std::size_t merge_uniform(SubdivisionForest& forest, std::vector<NodeId> candida
     candidates.pop_back();
     if (id >= forest.node_capacity()) continue;
     const ForestNode& n = forest.node(id);
-    if (!n.alive || n.is_leaf()) continue;
+    if (!n.alive || n.is_leaf() || !children_uniform(forest, n)) continue;
     const NodeId partner = forest.partner_of(id);
     if (keep && (meets(forest, id, *keep) ||
                  (partner != kNone && meets(forest, partner, *keep)))) {

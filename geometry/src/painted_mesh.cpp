@@ -1,11 +1,11 @@
 #include "shotpaint/geometry/painted_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/merge_back.h"
-#include "shotpaint/geometry/sphere_paint.h"
 #include "shotpaint/geometry/subdivision.h"
 
 namespace shotpaint {
@@ -120,13 +120,29 @@ void PaintedMesh::queue_merge_candidates() {
 
 std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
   queue_merge_candidates();
+  // Waiting families whose time has come, or all of them once the brush is off.
+  while (!merge_wait_.empty() && (!keep || merge_wait_.top().first <= stroke_length_)) {
+    merge_candidates_.push_back(merge_wait_.top().second);  // still flagged as queued
+    merge_wait_.pop();
+  }
   std::vector<NodeId> candidates = std::move(merge_candidates_);
   merge_candidates_.clear();
   for (NodeId id : candidates) queued_[id] = 0;
   std::vector<NodeId> deferred;
   const std::size_t merges =
       merge_uniform(forest_, std::move(candidates), keep ? &*keep : nullptr, &deferred);
-  for (NodeId id : deferred) enqueue(id);
+  for (NodeId id : deferred) {
+    if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
+    if (queued_[id]) continue;
+    queued_[id] = 1;
+    // The brush moves from keep->end; the family's bounding sphere can leave
+    // the next region only after the brush has gone the rest of the way.
+    const auto c = forest_.corners(id);
+    const Vec3 g = (c[0] + c[1] + c[2]) / 3.0;
+    const double spread = std::max({(c[0] - g).norm(), (c[1] - g).norm(), (c[2] - g).norm()});
+    const double slack = keep->radius + spread - (g - keep->end).norm();
+    merge_wait_.emplace(stroke_length_ + std::max(slack, 0.0), id);
+  }
   log_scanned_ = stroke_log_->size();  // merges are not candidates themselves
   return merges;
 }
@@ -160,21 +176,17 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
   result.leaves_added = refine_region(forest_, influence, roots_scratch_, refine).leaves_added;
 
   const Capsule tool{start, s.position, radius};
-  leaves_scratch_.clear();
-  collect_leaves(forest_, tool, roots_scratch_, leaves_scratch_);
   NodeId seeds[2];
   std::size_t seed_count = 0;
   seeds[seed_count++] = forest_.locate_leaf(hit.triangle, hit.point);
   if (joined) seeds[seed_count++] = forest_.locate_leaf(previous_->hit.triangle, previous_->hit.point);
   const ToolSweep sweep{tool, joined ? previous_->force : force, force, s.material};
   result.leaves_changed =
-      paint_sweep(forest_, sweep, leaves_scratch_, std::span<const NodeId>(seeds, seed_count))
+      paint_sweep(forest_, sweep, std::span<const NodeId>(seeds, seed_count), paint_scratch_)
           .changed_leaves;
 
-  if (++samples_since_merge_ >= options_.merge_interval) {
-    result.merges = merge_outside(influence);
-    samples_since_merge_ = 0;
-  }
+  if (previous_) stroke_length_ += (s.position - previous_->sample.position).norm();
+  result.merges = merge_outside(influence);
   previous_ = Contact{s, hit, force};
   previous_influence_ = influence;
   return result;

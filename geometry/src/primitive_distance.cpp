@@ -118,6 +118,14 @@ double segment_triangle_distance_squared(const Vec3& s0, const Vec3& s1, const V
   return best;
 }
 
+bool Capsule::may_meet_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
+  const Vec3 g = (a + b + c) / 3.0;
+  const double spread = std::sqrt(
+      std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
+  const double reach = radius + spread;
+  return point_segment_distance_squared(g, start, end) <= reach * reach;
+}
+
 bool Capsule::meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
   if (contains(a) || contains(b) || contains(c)) return true;
   const Vec3 g = (a + b + c) / 3.0;

@@ -1,6 +1,5 @@
 #include "shotpaint/geometry/sphere_paint.h"
 
-#include <algorithm>
 
 namespace shotpaint {
 namespace {
@@ -24,51 +23,31 @@ bool passes_rule(const SubdivisionForest& forest, NodeId leaf, const ToolSweep& 
 }  // namespace
 
 PaintResult paint_sweep(SubdivisionForest& forest, const ToolSweep& sweep,
-                        std::span<const NodeId> candidates, std::span<const NodeId> seeds) {
-  // Leaves passing the rule, sorted for binary search; the flood fill only
-  // walks through these.
-  std::vector<NodeId> eligible;
-  eligible.reserve(candidates.size());
-  for (NodeId leaf : candidates) {
-    if (passes_rule(forest, leaf, sweep)) eligible.push_back(leaf);
-  }
-  std::sort(eligible.begin(), eligible.end());
-  eligible.erase(std::unique(eligible.begin(), eligible.end()), eligible.end());
-  std::vector<char> reached(eligible.size(), 0);
-  auto index_of = [&](NodeId id) -> long {
-    auto it = std::lower_bound(eligible.begin(), eligible.end(), id);
-    return (it != eligible.end() && *it == id) ? it - eligible.begin() : -1;
+                        std::span<const NodeId> seeds, PaintScratch& scratch) {
+  if (scratch.seen.size() < forest.node_capacity()) scratch.seen.resize(forest.node_capacity(), 0);
+  scratch.visited.clear();
+  scratch.queue.clear();
+  auto visit = [&](NodeId id) {
+    if (scratch.seen[id]) return;
+    scratch.seen[id] = 1;
+    scratch.visited.push_back(id);
+    if (passes_rule(forest, id, sweep)) scratch.queue.push_back(id);
   };
-
-  std::vector<NodeId> queue;
-  for (NodeId seed : seeds) {
-    const long i = index_of(seed);
-    if (i >= 0 && !reached[i]) {
-      reached[i] = 1;
-      queue.push_back(seed);
-    }
-  }
+  for (NodeId seed : seeds) visit(seed);
   PaintResult result;
-  while (!queue.empty()) {
-    const NodeId leaf = queue.back();
-    queue.pop_back();
+  while (!scratch.queue.empty()) {
+    const NodeId leaf = scratch.queue.back();
+    scratch.queue.pop_back();
     ++result.painted_leaves;
     for (NodeId next : forest.node(leaf).neighbor) {
-      if (next == kNone) continue;
-      const long i = index_of(next);
-      if (i >= 0 && !reached[i]) {
-        reached[i] = 1;
-        queue.push_back(next);
-      }
+      if (next != kNone) visit(next);
     }
-  }
-  for (std::size_t i = 0; i < eligible.size(); ++i) {
-    if (!reached[i]) continue;
-    if (forest.node(eligible[i]).material != sweep.material) {
-      forest.set_material(eligible[i], sweep.material);
+    if (forest.node(leaf).material != sweep.material) {
+      forest.set_material(leaf, sweep.material);
       ++result.changed_leaves;
     }
   }
+  for (NodeId id : scratch.visited) scratch.seen[id] = 0;
   return result;
 }
 

@@ -10,7 +10,7 @@ namespace {
 
 bool node_meets(const SubdivisionForest& forest, NodeId id, const Capsule& region) {
   const auto c = forest.corners(id);
-  return region.meets_triangle(c[0], c[1], c[2]);
+  return region.may_meet_triangle(c[0], c[1], c[2]);
 }
 
 // A triangle lies inside a convex region when its three corners do.

@@ -7,11 +7,14 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <queue>
+#include <utility>
 #include <vector>
 
 #include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/paint_history.h"
 #include "shotpaint/geometry/primitive_distance.h"
+#include "shotpaint/geometry/sphere_paint.h"
 #include "shotpaint/geometry/stroke_file.h"
 #include "shotpaint/geometry/subdivision_forest.h"
 #include "shotpaint/geometry/triangle_bvh.h"
@@ -25,9 +28,6 @@ struct BrushOptions {
   // R_tool of it.
   double contact_factor = 0.5;
   std::size_t undo_steps = 500;
-  // Within a stroke, merge-back runs every this many samples (and always at
-  // the stroke's end): checking every sample costs more than it saves.
-  std::size_t merge_interval = 8;
 };
 
 struct SampleResult {
@@ -91,13 +91,19 @@ class PaintedMesh {
   bool stroke_open_ = false;
   std::vector<ForestEdit>* stroke_log_ = nullptr;
   std::size_t log_scanned_ = 0;
-  std::size_t samples_since_merge_ = 0;
+  // Families that could merge but lie in the brush's region wait here, keyed
+  // by how far along the stroke the brush must travel before they can have
+  // left it (so each is looked at again only when that can be true).
+  double stroke_length_ = 0.0;
+  std::priority_queue<std::pair<double, NodeId>, std::vector<std::pair<double, NodeId>>,
+                      std::greater<>>
+      merge_wait_;
   std::optional<Contact> previous_;
   std::optional<Capsule> previous_influence_;
   std::vector<NodeId> merge_candidates_;
   std::vector<std::uint8_t> queued_;  // per node: already in merge_candidates_
   std::vector<std::uint32_t> roots_scratch_;
-  std::vector<NodeId> leaves_scratch_;
+  PaintScratch paint_scratch_;
 };
 
 }  // namespace shotpaint

@@ -37,6 +37,10 @@ struct Capsule {
   }
   // Exact; cheap tests (a corner inside, a bounding sphere outside) go first.
   bool meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const;
+  // Conservative and cheap: true whenever the triangle meets the capsule, and
+  // also when only its bounding sphere (about its centroid) does. Traversals
+  // use it: a few extra nodes visited cost less than exact tests on all.
+  bool may_meet_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const;
   Box3 bounds() const {
     Box3 box;
     box.extend(start.cwiseMin(end) - Vec3::Constant(radius));

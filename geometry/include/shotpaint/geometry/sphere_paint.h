@@ -25,10 +25,19 @@ struct PaintResult {
   std::size_t changed_leaves = 0;  // leaves whose material changed
 };
 
-// Applies the rule to `candidates` (the leaves meeting sweep.tool), flooding
-// from `seeds` (the leaves containing the contact points) across shared edges.
-// Seeds that fail the rule paint nothing.
+// Working memory reused between calls (one per painter), so a sample
+// allocates nothing once it has warmed up.
+struct PaintScratch {
+  std::vector<std::uint8_t> seen;  // per node id
+  std::vector<NodeId> visited;
+  std::vector<NodeId> queue;
+};
+
+// Floods from `seeds` (the leaves holding the contact points) across shared
+// edges through leaves that pass the rule, and paints them. Every painted
+// leaf lies inside sweep.tool, so the flood never leaves it. Seeds that fail
+// the rule paint nothing.
 PaintResult paint_sweep(SubdivisionForest& forest, const ToolSweep& sweep,
-                        std::span<const NodeId> candidates, std::span<const NodeId> seeds);
+                        std::span<const NodeId> seeds, PaintScratch& scratch);
 
 }  // namespace shotpaint

@@ -28,12 +28,14 @@ struct RefineResult {
 };
 
 // Refines the trees of `roots` (base triangles that may meet `region`).
+// "Meeting" is Capsule::may_meet_triangle: every leaf that truly meets the
+// region ends shorter than max_edge_length, and so do a few just outside.
 // Every bisection keeps the leaf mesh conforming. Throws InvalidInputError
 // when max_edge_length is not a positive finite number.
 RefineResult refine_region(SubdivisionForest& forest, const Capsule& region,
                            std::span<const std::uint32_t> roots, const RefineOptions& options);
 
-// Appends the leaves of `roots` meeting `region` to `out`.
+// Appends the leaves of `roots` that may meet `region` (same test) to `out`.
 void collect_leaves(const SubdivisionForest& forest, const Capsule& region,
                     std::span<const std::uint32_t> roots, std::vector<NodeId>& out);
 
