@@ -140,8 +140,10 @@ std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
     const auto c = forest_.corners(id);
     const Vec3 g = (c[0] + c[1] + c[2]) / 3.0;
     const double spread = std::max({(c[0] - g).norm(), (c[1] - g).norm(), (c[2] - g).norm()});
+    // The bound is weak for families ahead of the brush (it walks towards
+    // them), so wait at least half the region's radius between looks.
     const double slack = keep->radius + spread - (g - keep->end).norm();
-    merge_wait_.emplace(stroke_length_ + std::max(slack, 0.0), id);
+    merge_wait_.emplace(stroke_length_ + std::max(slack, 0.5 * keep->radius), id);
   }
   log_scanned_ = stroke_log_->size();  // merges are not candidates themselves
   return merges;
