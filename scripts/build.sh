@@ -2,10 +2,12 @@
 # Configures and builds Shotpaint with CMake, Ninja and ccache.
 #   scripts/build.sh release    build/release: everything (CLI, tests, benchmarks)
 #   scripts/build.sh sanitize   build/sanitize: the kernel and its tests under ASan + UBSan
+# Further arguments name Ninja targets to build (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 kind="${1:-release}"
+shift || true
 jobs="${SHOTPAINT_JOBS:-2}"
 case "$kind" in
   release)
@@ -18,4 +20,4 @@ case "$kind" in
 esac
 export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
 cmake -S . -B "build/$kind" -G Ninja "${flags[@]}" >/dev/null
-ninja -C "build/$kind" -j "$jobs"
+ninja -C "build/$kind" -j "$jobs" "$@"

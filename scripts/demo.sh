@@ -4,5 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
-scripts/build.sh release >/dev/null
+echo "building shotpaint (the first run takes a few minutes)"
+scripts/build.sh release shotpaint
 build/release/export/shotpaint demo -o "${1:-out/demo}"
