@@ -232,97 +232,72 @@ void SubdivisionForest::init_child(NodeId child, NodeId parent, VertexId a, Vert
   n.alive = 1;
 }
 
+void SubdivisionForest::split_node(NodeId id, int s, VertexId m, NodeId block) {
+  const ForestNode t = nodes_[id];
+  const VertexId a = t.v[s], b = t.v[next(s)], c = t.v[prev(s)];
+  // Children (a, b, m) and (m, c, a); edge (a, b) and edge (c, a) keep their locks.
+  const std::uint8_t lock_ab = (t.locked_edges >> s) & 1;
+  const std::uint8_t lock_ca = (t.locked_edges >> prev(s)) & 1;
+  init_child(block, id, a, b, m, lock_ab);
+  init_child(block + 1, id, m, c, a, static_cast<std::uint8_t>(lock_ca << 1));
+  nodes_[block].neighbor = {t.neighbor[s], kNone, block + 1};
+  nodes_[block + 1].neighbor = {kNone, t.neighbor[prev(s)], block};
+  repoint_neighbor(t.neighbor[s], a, b, block);
+  repoint_neighbor(t.neighbor[prev(s)], c, a, block + 1);
+  ForestNode& n = nodes_[id];
+  n.first_child = block;
+  n.split_vertex = static_cast<std::uint8_t>(s);
+  n.material = kInternal;
+  n.neighbor = {kNone, kNone, kNone};
+  ++leaf_count_;
+}
+
+NodeId SubdivisionForest::join_children(NodeId id, NodeId across) {
+  const NodeId block = nodes_[id].first_child;
+  const ForestNode c0 = nodes_[block], c1 = nodes_[block + 1];
+  const int s = nodes_[id].split_vertex;
+  ForestNode& n = nodes_[id];
+  n.neighbor[s] = c0.neighbor[0];
+  n.neighbor[prev(s)] = c1.neighbor[1];
+  n.neighbor[next(s)] = across;
+  n.material = c0.material;
+  n.split_vertex = kLeaf;
+  n.first_child = kNone;
+  repoint_neighbor(c0.neighbor[0], c0.v[0], c0.v[1], id);
+  repoint_neighbor(c1.neighbor[1], c1.v[1], c1.v[2], id);
+  --leaf_count_;
+  return block;
+}
+
 std::uint8_t SubdivisionForest::bisect_unlogged(NodeId first, NodeId second, int split_vertex) {
   const int s = split_vertex;
-  const ForestNode t0 = nodes_[first];
-  const VertexId a = t0.v[s], b = t0.v[next(s)], c = t0.v[prev(s)];
+  const VertexId b = nodes_[first].v[next(s)], c = nodes_[first].v[prev(s)];
   bool app_v = false, app_first = false, app_second = false;
   const VertexId m = allocate_vertex((positions_[b] + positions_[c]) * 0.5, &app_v);
   const NodeId tb = allocate_block(&app_first);
   const NodeId nb = second != kNone ? allocate_block(&app_second) : kNone;
-
-  // Children of `first`: (a, b, m) and (m, c, a).
-  const std::uint8_t lock_ab = (t0.locked_edges >> s) & 1;
-  const std::uint8_t lock_ca = (t0.locked_edges >> prev(s)) & 1;
-  init_child(tb, first, a, b, m, lock_ab);
-  init_child(tb + 1, first, m, c, a, static_cast<std::uint8_t>(lock_ca << 1));
-  nodes_[tb].neighbor = {t0.neighbor[s], kNone, tb + 1};
-  nodes_[tb + 1].neighbor = {kNone, t0.neighbor[prev(s)], tb};
-  repoint_neighbor(t0.neighbor[s], a, b, tb);
-  repoint_neighbor(t0.neighbor[prev(s)], c, a, tb + 1);
-
+  split_node(first, s, m, tb);
   if (second != kNone) {
-    const ForestNode n0 = nodes_[second];
-    const int k = edge_between(second, b, c);
-    const int s2 = prev(k);
-    const VertexId a2 = n0.v[s2], b2 = n0.v[next(s2)], c2 = n0.v[prev(s2)];
-    const std::uint8_t lock_ab2 = (n0.locked_edges >> s2) & 1;
-    const std::uint8_t lock_ca2 = (n0.locked_edges >> prev(s2)) & 1;
-    init_child(nb, second, a2, b2, m, lock_ab2);
-    init_child(nb + 1, second, m, c2, a2, static_cast<std::uint8_t>(lock_ca2 << 1));
-    nodes_[nb].neighbor = {n0.neighbor[s2], kNone, nb + 1};
-    nodes_[nb + 1].neighbor = {kNone, n0.neighbor[prev(s2)], nb};
-    repoint_neighbor(n0.neighbor[s2], a2, b2, nb);
-    repoint_neighbor(n0.neighbor[prev(s2)], c2, a2, nb + 1);
-    // Halves of the split edge: (b, m) and (m, c) seen from `first`.
-    const NodeId first_bm = tb, first_mc = tb + 1;
-    const NodeId second_bm = (b2 == b) ? nb : nb + 1;
-    const NodeId second_mc = (b2 == b) ? nb + 1 : nb;
-    nodes_[first_bm].neighbor[1] = second_bm;
-    nodes_[first_mc].neighbor[0] = first_mc == tb + 1 ? second_mc : second_mc;
-    nodes_[second_bm].neighbor[second_bm == nb ? 1 : 0] = first_bm;
-    nodes_[second_mc].neighbor[second_mc == nb ? 1 : 0] = first_mc;
-    ForestNode& n = nodes_[second];
-    n.first_child = nb;
-    n.split_vertex = static_cast<std::uint8_t>(s2);
-    n.material = kInternal;
-    n.neighbor = {kNone, kNone, kNone};
-    ++leaf_count_;
+    split_node(second, prev(edge_between(second, b, c)), m, nb);
+    // Link the halves of the split edge: first's (b, m) is tb's edge 1 and
+    // (m, c) is tb+1's edge 0; second's children hold them by its own layout.
+    const bool same_direction = nodes_[nb].v[1] == b;  // second's child 0 has (b, m)
+    const NodeId second_bm = same_direction ? nb : nb + 1;
+    const NodeId second_mc = same_direction ? nb + 1 : nb;
+    nodes_[tb].neighbor[1] = second_bm;
+    nodes_[tb + 1].neighbor[0] = second_mc;
+    nodes_[second_bm].neighbor[second_bm == nb ? 1 : 0] = tb;
+    nodes_[second_mc].neighbor[second_mc == nb ? 1 : 0] = tb + 1;
   }
-  ForestNode& t = nodes_[first];
-  t.first_child = tb;
-  t.split_vertex = static_cast<std::uint8_t>(s);
-  t.material = kInternal;
-  t.neighbor = {kNone, kNone, kNone};
-  ++leaf_count_;
   return static_cast<std::uint8_t>((app_v ? kAppendedVertex : 0) |
                                    (app_first ? kAppendedFirst : 0) |
                                    (app_second ? kAppendedSecond : 0));
 }
 
 void SubdivisionForest::merge_unlogged(NodeId first, NodeId second, std::uint8_t appended) {
-  const NodeId tb = nodes_[first].first_child;
-  const ForestNode c0 = nodes_[tb], c1 = nodes_[tb + 1];
-  const VertexId m = c0.v[2];
-  const int s = nodes_[first].split_vertex;
-  {
-    ForestNode& t = nodes_[first];
-    t.neighbor[s] = c0.neighbor[0];
-    t.neighbor[prev(s)] = c1.neighbor[1];
-    t.neighbor[next(s)] = second;
-    t.material = c0.material;
-    t.split_vertex = kLeaf;
-    t.first_child = kNone;
-  }
-  repoint_neighbor(c0.neighbor[0], c0.v[0], c0.v[1], first);
-  repoint_neighbor(c1.neighbor[1], c1.v[1], c1.v[2], first);
-  --leaf_count_;
-  NodeId nb = kNone;
-  if (second != kNone) {
-    nb = nodes_[second].first_child;
-    const ForestNode d0 = nodes_[nb], d1 = nodes_[nb + 1];
-    const int s2 = nodes_[second].split_vertex;
-    ForestNode& n = nodes_[second];
-    n.neighbor[s2] = d0.neighbor[0];
-    n.neighbor[prev(s2)] = d1.neighbor[1];
-    n.neighbor[next(s2)] = first;
-    n.material = d0.material;
-    n.split_vertex = kLeaf;
-    n.first_child = kNone;
-    repoint_neighbor(d0.neighbor[0], d0.v[0], d0.v[1], second);
-    repoint_neighbor(d1.neighbor[1], d1.v[1], d1.v[2], second);
-    --leaf_count_;
-  }
+  const VertexId m = nodes_[nodes_[first].first_child].v[2];
+  const NodeId tb = join_children(first, second);
+  const NodeId nb = second != kNone ? join_children(second, first) : kNone;
   // Release in the reverse order of bisect_unlogged's allocations.
   if (nb != kNone) release_block(nb, appended & kAppendedSecond);
   release_block(tb, appended & kAppendedFirst);

@@ -140,6 +140,12 @@ class SubdivisionForest {
   void merge_unlogged(NodeId first, NodeId second, std::uint8_t appended);
   void init_child(NodeId child, NodeId parent, VertexId a, VertexId b, VertexId c,
                   std::uint8_t locked_edges);
+  // Makes `block` and `block + 1` the children of leaf `id` split at vertex s
+  // with midpoint m; links them to the outer neighbours.
+  void split_node(NodeId id, int s, VertexId m, NodeId block);
+  // Turns `id` back into a leaf whose split edge faces `across`; returns the
+  // children's block.
+  NodeId join_children(NodeId id, NodeId across);
   int edge_between(NodeId id, VertexId a, VertexId b) const;
   void repoint_neighbor(NodeId leaf, VertexId a, VertexId b, NodeId value);
   void log(const ForestEdit& edit) {
