@@ -21,6 +21,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 warns falsely about std::string concatenation at -O3 (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
 if(SHOTPAINT_WERROR)
   add_compile_options(-Werror)
 endif()
