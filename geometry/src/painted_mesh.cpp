@@ -91,6 +91,8 @@ void PaintedMesh::begin_stroke() {
   stroke_log_ = &history_.begin_step();
   forest_.attach_log(stroke_log_);
   log_scanned_ = 0;
+  stroke_length_ = 0.0;
+  merge_bucket_width_ = 0.0;
   stroke_open_ = true;
   previous_.reset();
   previous_influence_.reset();
@@ -121,9 +123,12 @@ void PaintedMesh::queue_merge_candidates() {
 std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
   queue_merge_candidates();
   // Waiting families whose time has come, or all of them once the brush is off.
-  while (!merge_wait_.empty() && (!keep || merge_wait_.top().first <= stroke_length_)) {
-    merge_candidates_.push_back(merge_wait_.top().second);  // still flagged as queued
-    merge_wait_.pop();
+  while (!merge_wait_.empty() &&
+         (!keep || static_cast<double>(merge_wait_.begin()->first + 1) * merge_bucket_width_ <=
+                       stroke_length_)) {
+    auto& bucket = merge_wait_.begin()->second;  // still flagged as queued
+    merge_candidates_.insert(merge_candidates_.end(), bucket.begin(), bucket.end());
+    merge_wait_.erase(merge_wait_.begin());
   }
   std::vector<NodeId> candidates = std::move(merge_candidates_);
   merge_candidates_.clear();
@@ -143,7 +148,9 @@ std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
     // The bound is weak for families ahead of the brush (it walks towards
     // them), so wait at least half the region's radius between looks.
     const double slack = keep->radius + spread - (g - keep->end).norm();
-    merge_wait_.emplace(stroke_length_ + std::max(slack, 0.5 * keep->radius), id);
+    if (merge_bucket_width_ <= 0.0) merge_bucket_width_ = 0.25 * keep->radius;
+    const double due = stroke_length_ + std::max(slack, 0.5 * keep->radius);
+    merge_wait_[static_cast<std::int64_t>(due / merge_bucket_width_)].push_back(id);
   }
   log_scanned_ = stroke_log_->size();  // merges are not candidates themselves
   return merges;

@@ -7,8 +7,7 @@
 #include <array>
 #include <memory>
 #include <optional>
-#include <queue>
-#include <utility>
+#include <map>
 #include <vector>
 
 #include "shotpaint/geometry/materials.h"
@@ -94,10 +93,11 @@ class PaintedMesh {
   // Families that could merge but lie in the brush's region wait here, keyed
   // by how far along the stroke the brush must travel before they can have
   // left it (so each is looked at again only when that can be true).
+  // Buckets of width merge_bucket_width_ along the stroke; a bucket is
+  // looked at once the brush has passed its far end.
   double stroke_length_ = 0.0;
-  std::priority_queue<std::pair<double, NodeId>, std::vector<std::pair<double, NodeId>>,
-                      std::greater<>>
-      merge_wait_;
+  double merge_bucket_width_ = 0.0;
+  std::map<std::int64_t, std::vector<NodeId>> merge_wait_;
   std::optional<Contact> previous_;
   std::optional<Capsule> previous_influence_;
   std::vector<NodeId> merge_candidates_;
