@@ -180,3 +180,37 @@ class PaintedBoxInPrusaSlicer(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+@unittest.skipUnless(prusaslicer.available(), "prusa-slicer is not installed (/usr/bin/prusa-slicer)")
+@unittest.skipUnless(os.environ.get("SHOTPAINT_BIN"),
+                     "SHOTPAINT_BIN is not set (path of the shotpaint command line)")
+class DemoInPrusaSlicer(unittest.TestCase):
+    """The main job's painted handle slices with the S on extruder 2 and the grip on 3."""
+
+    def test_demo_slices_with_the_s_on_top_and_the_grip_around(self):
+        binary = shlex.split(os.environ["SHOTPAINT_BIN"])
+        with tempfile.TemporaryDirectory() as folder:
+            subprocess.run(binary + ["demo", "-o", folder], check=True, capture_output=True,
+                           timeout=600)
+            model = os.path.join(folder, "handle_painted.3mf")
+            info = json.loads(subprocess.run(binary + ["info", model, "--json"], check=True,
+                                             capture_output=True, text=True).stdout)
+            s_samples = []
+            with open(os.path.join(folder, "strokes.jsonl")) as f:
+                for line in f:
+                    sample = json.loads(line)
+                    if sample["m"] == 1:
+                        s_samples.append(sample["p"])
+            _, stats = prusaslicer.slice_and_summarize(model, 3)
+        self.assertEqual(set(stats), {0, 1, 2})
+        (lo, hi) = info["bounding_box"]
+        centre = [(lo[k] + hi[k]) / 2 for k in range(2)]
+        s_centre = [sum(p[k] for p in s_samples) / len(s_samples) for k in range(2)]
+        # PrusaSlicer centres the part; the S keeps its offset from the part's centre.
+        expected = [stats[0].centroid[k] + s_centre[k] - centre[k] for k in range(2)]
+        self.assertLess(math.dist(stats[1].centroid, expected), 3.0)
+        height = hi[2] - lo[2]
+        self.assertGreater(min(stats[1].layers), 0.8 * height, "the S is only on the top face")
+        self.assertLess(min(stats[2].layers), 1.0, "the grip band reaches the first layers")
+        self.assertGreater(stats[2].moves, 10 * stats[1].moves)
