@@ -128,11 +128,7 @@ bool Capsule::may_meet_triangle(const Vec3& a, const Vec3& b, const Vec3& c) con
 
 bool Capsule::meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
   if (contains(a) || contains(b) || contains(c)) return true;
-  const Vec3 g = (a + b + c) / 3.0;
-  const double spread = std::sqrt(
-      std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
-  const double reach = radius + spread;
-  if (point_segment_distance_squared(g, start, end) > reach * reach) return false;
+  if (!may_meet_triangle(a, b, c)) return false;
   return segment_triangle_distance_squared(start, end, a, b, c) <= radius * radius;
 }
 
