@@ -22,6 +22,17 @@ struct PaintArgs {
 void run_paint(const PaintArgs& a) {
   // Read and check everything before painting or writing anything.
   std::vector<Stroke> strokes = read_strokes_jsonl(a.strokes);
+  // Say so before painting, not after: the 3MF cannot carry the last material.
+  for (const Stroke& stroke : strokes) {
+    for (const StrokeSample& s : stroke.samples) {
+      if (s.material == kMaterialCount - 1) {
+        throw InvalidInputError(a.strokes + ": line " + std::to_string(s.line) + ": material " +
+                                std::to_string(kMaterialCount - 1) +
+                                " cannot be saved in a 3MF (PrusaSlicer's painting carries "
+                                "materials 0.." + std::to_string(kMaterialCount - 2) + ")");
+      }
+    }
+  }
   LoadedPart part;
   if (a.preprocess) {
     // Preprocessing changes the base mesh, so it applies to unpainted input.

@@ -200,6 +200,11 @@ class CliTest(unittest.TestCase):
         self.expect_failure(["paint", self.box, "--strokes", self.strokes, "-o", self.out],
                             "s.jsonl", "line 1")
 
+    def test_material_the_3mf_cannot_carry_is_refused_before_painting(self):
+        write_strokes(self.strokes, [{"stroke": 0, "t": 0, "p": [10, 10, 10], "r": 2, "m": 15}])
+        self.expect_failure(["paint", self.box, "--strokes", self.strokes, "-o", self.out],
+                            "s.jsonl", "line 1", "material 15")
+
     def test_malformed_json_line(self):
         write_strokes(self.strokes, [{"stroke": 0, "t": 0, "p": [10, 10, 10], "r": 2, "m": 1},
                                      '{"stroke": 0, "t": 0.1, "p": [10, 10'])
