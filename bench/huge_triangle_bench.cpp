@@ -25,14 +25,20 @@ TriangleMesh equilateral_triangle(double edge) {
   return mesh;
 }
 
+// A material-1 dab of `radius` at the triangle's centroid.
+StrokeSample dab_at_centroid(const TriangleMesh& triangle, double radius) {
+  StrokeSample dab;
+  dab.position = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
+  dab.radius = radius;
+  dab.material = 1;
+  return dab;
+}
+
 // state.range(0): edge length in multiples of R_tool.
 void BM_HugeTriangleDab(benchmark::State& state) {
   constexpr double kRadius = 1.0;
   const TriangleMesh triangle = equilateral_triangle(double(state.range(0)) * kRadius);
-  StrokeSample dab;
-  dab.position = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
-  dab.radius = kRadius;
-  dab.material = 1;
+  const StrokeSample dab = dab_at_centroid(triangle, kRadius);
 
   double construct_us = 0.0;
   std::size_t leaves_created = 0;
@@ -58,10 +64,7 @@ void BM_HugeTriangleDab(benchmark::State& state) {
 void BM_HugeTriangleDabWarm(benchmark::State& state) {
   constexpr double kRadius = 1.0;
   const TriangleMesh triangle = equilateral_triangle(double(state.range(0)) * kRadius);
-  StrokeSample dab;
-  dab.position = (triangle.positions[0] + triangle.positions[1] + triangle.positions[2]) / 3.0;
-  dab.radius = kRadius;
-  dab.material = 1;
+  const StrokeSample dab = dab_at_centroid(triangle, kRadius);
   PaintedMesh painted(triangle);
   const auto paint_dab = [&] {
     painted.begin_stroke();
