@@ -50,6 +50,7 @@ void BM_HugeTriangleDab(benchmark::State& state) {
     painted.begin_stroke();
     const SampleResult result = painted.add_sample(dab);
     painted.end_stroke();
+    painted.settle();
     const auto end = std::chrono::steady_clock::now();
     construct_us += elapsed_us(built, start);
     state.SetIterationTime(elapsed_us(start, end) * 1e-6);
@@ -70,6 +71,7 @@ void BM_HugeTriangleDabWarm(benchmark::State& state) {
     painted.begin_stroke();
     const SampleResult result = painted.add_sample(dab);
     painted.end_stroke();
+    painted.settle();
     return result;
   };
   paint_dab();  // grows the arrays once, untimed

@@ -55,6 +55,7 @@ void BM_MemoryPerLeaf(benchmark::State& state) {
         sample.position = walk.step(0.5 * radius);
       }
       painted.end_stroke();
+      painted.settle();
     }
     const double leaves = double(painted.forest().leaf_count());
     const double forest_bytes = double(painted.forest().memory_bytes());

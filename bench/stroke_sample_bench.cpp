@@ -30,6 +30,8 @@ void BM_StrokeSample(benchmark::State& state) {
 
   std::vector<double> durations_us;
   std::vector<double> cpu_us;
+  // CPU time by place in the stroke, to see where the tail comes from.
+  std::vector<double> first_cpu_us, middle_cpu_us, last_cpu_us;
   durations_us.reserve(std::size_t(state.max_iterations));
   cpu_us.reserve(std::size_t(state.max_iterations));
   long sample_index = 0;
@@ -49,7 +51,11 @@ void BM_StrokeSample(benchmark::State& state) {
     const SampleResult result = painted.add_sample(sample);
     if (in_stroke == kSamplesPerStroke - 1) painted.end_stroke();
     const auto end = std::chrono::steady_clock::now();
-    cpu_us.push_back(thread_cpu_us() - cpu_start);
+    const double cpu = thread_cpu_us() - cpu_start;
+    cpu_us.push_back(cpu);
+    (in_stroke == 0 ? first_cpu_us
+                    : in_stroke == kSamplesPerStroke - 1 ? last_cpu_us : middle_cpu_us)
+        .push_back(cpu);
 
     benchmark::DoNotOptimize(result);
     contacts += result.contact ? 1 : 0;
@@ -68,6 +74,10 @@ void BM_StrokeSample(benchmark::State& state) {
   const LatencySummary cpu = summarize_us(cpu_us);
   state.counters["cpu_p50_us"] = cpu.p50_us;
   state.counters["cpu_p99_us"] = cpu.p99_us;
+  state.counters["cpu_first_p50_us"] = summarize_us(first_cpu_us).p50_us;
+  state.counters["cpu_middle_p50_us"] = summarize_us(middle_cpu_us).p50_us;
+  state.counters["cpu_middle_p99_us"] = summarize_us(middle_cpu_us).p99_us;
+  state.counters["cpu_last_p50_us"] = summarize_us(last_cpu_us).p50_us;
   state.counters["leaves"] = double(painted.forest().leaf_count());
   state.counters["base_tris"] = double(mesh.triangles.size());
   state.counters["contact_pct"] = 100.0 * double(contacts) / double(sample_index);

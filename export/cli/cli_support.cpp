@@ -53,6 +53,7 @@ SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes
       ++stats.samples;
     }
     mesh.end_stroke();
+    mesh.settle();
     ++stats.strokes;
     if (tty) {
       std::fprintf(stderr, "\rpainting: stroke %zu of %zu (%zu triangles)", i + 1, strokes.size(),

@@ -19,10 +19,11 @@ bool children_uniform(const SubdivisionForest& forest, const ForestNode& n) {
 
 }  // namespace
 
-std::size_t merge_uniform(SubdivisionForest& forest, std::vector<NodeId> candidates,
-                          const Capsule* keep, std::vector<NodeId>* deferred) {
+std::size_t merge_uniform(SubdivisionForest& forest, std::vector<NodeId>& candidates,
+                          const MergeOptions& options, std::vector<NodeId>* deferred) {
+  const Capsule* keep = options.keep;
   std::size_t merges = 0;
-  while (!candidates.empty()) {
+  for (std::size_t visits = 0; !candidates.empty() && visits < options.max_visits; ++visits) {
     const NodeId id = candidates.back();
     candidates.pop_back();
     if (id >= forest.node_capacity()) continue;
@@ -52,7 +53,7 @@ std::size_t merge_everywhere(SubdivisionForest& forest) {
     const ForestNode& n = forest.node(id);
     if (n.alive && !n.is_leaf()) internal.push_back(id);
   }
-  return merge_uniform(forest, std::move(internal));
+  return merge_uniform(forest, internal);
 }
 
 }  // namespace shotpaint

@@ -2,7 +2,7 @@
 
 namespace shotpaint {
 
-std::vector<ForestEdit>& PaintHistory::begin_step() {
+EditLog& PaintHistory::begin_step() {
   recording_.clear();
   return recording_;
 }
@@ -10,6 +10,7 @@ std::vector<ForestEdit>& PaintHistory::begin_step() {
 bool PaintHistory::commit_step() {
   if (recording_.empty()) return false;
   steps_.erase(steps_.begin() + static_cast<long>(cursor_), steps_.end());
+  recording_.shrink_to_fit();
   steps_.push_back(std::move(recording_));
   recording_ = {};
   if (steps_.size() > max_steps_) steps_.pop_front();
@@ -19,7 +20,7 @@ bool PaintHistory::commit_step() {
 
 bool PaintHistory::undo(SubdivisionForest& forest) {
   if (cursor_ == 0) return false;
-  const std::vector<ForestEdit>& step = steps_[--cursor_];
+  const EditLog& step = steps_[--cursor_];
   for (auto it = step.rbegin(); it != step.rend(); ++it) forest.apply_inverse(*it);
   return true;
 }
@@ -33,8 +34,8 @@ bool PaintHistory::redo(SubdivisionForest& forest) {
 
 std::size_t PaintHistory::memory_bytes() const {
   std::size_t bytes = 0;
-  for (const auto& step : steps_) bytes += step.capacity() * sizeof(ForestEdit);
-  return bytes + recording_.capacity() * sizeof(ForestEdit);
+  for (const auto& step : steps_) bytes += step.memory_bytes();
+  return bytes + recording_.memory_bytes();
 }
 
 }  // namespace shotpaint

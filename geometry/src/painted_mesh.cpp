@@ -52,6 +52,8 @@ PaintedMesh::PaintedMesh(TriangleMesh base, const BrushOptions& options)
 SubdivisionForest& PaintedMesh::forest_for_loading() {
   if (stroke_open_) throw InvalidInputError("cannot load a painting while a stroke is open");
   history_ = PaintHistory(options_.undo_steps);
+  clear_pending();
+  resettle_.clear();
   return forest_;
 }
 
@@ -96,18 +98,31 @@ void PaintedMesh::begin_stroke() {
   stroke_open_ = true;
   previous_.reset();
   previous_influence_.reset();
-  merge_candidates_.clear();
+  // Any merge this stroke makes is recorded in its step, and recording a
+  // step discards the redo side, so families split again by an undo can go.
+  for (NodeId id : resettle_) enqueue(id);
+  resettle_.clear();
 }
 
-void PaintedMesh::enqueue(NodeId id) {
+bool PaintedMesh::enqueue(NodeId id) {
   if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
-  if (queued_[id]) return;
+  if (queued_[id]) return false;
   queued_[id] = 1;
   merge_candidates_.push_back(id);
+  return true;
+}
+
+void PaintedMesh::clear_pending() {
+  for (NodeId id : merge_candidates_) queued_[id] = 0;
+  for (const auto& [due, bucket] : merge_wait_) {
+    for (NodeId id : bucket) queued_[id] = 0;
+  }
+  merge_candidates_.clear();
+  merge_wait_.clear();
 }
 
 void PaintedMesh::queue_merge_candidates() {
-  const std::vector<ForestEdit>& log = *stroke_log_;
+  const EditLog& log = *stroke_log_;
   for (; log_scanned_ < log.size(); ++log_scanned_) {
     const ForestEdit& e = log[log_scanned_];
     if (e.kind == ForestEdit::Kind::kBisect) {
@@ -121,6 +136,7 @@ void PaintedMesh::queue_merge_candidates() {
 }
 
 std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
+  const std::size_t backlog = merge_candidates_.size();
   queue_merge_candidates();
   // Waiting families whose time has come, or all of them once the brush is off.
   while (!merge_wait_.empty() &&
@@ -130,12 +146,20 @@ std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
     merge_candidates_.insert(merge_candidates_.end(), bucket.begin(), bucket.end());
     merge_wait_.erase(merge_wait_.begin());
   }
-  std::vector<NodeId> candidates = std::move(merge_candidates_);
-  merge_candidates_.clear();
-  for (NodeId id : candidates) queued_[id] = 0;
+  // This sample's own candidates sit last and are looked at first (twice
+  // their number leaves room for the parents of what merges); the backlog of
+  // earlier strokes gets a fixed share, so no single sample pays for it all.
+  const std::size_t fresh = merge_candidates_.size() - backlog;
+  MergeOptions merge;
+  merge.keep = keep ? &*keep : nullptr;
+  merge.max_visits = 2 * fresh + options_.settle_visits_per_sample;
+  for (NodeId id : merge_candidates_) queued_[id] = 0;
   std::vector<NodeId> deferred;
-  const std::size_t merges =
-      merge_uniform(forest_, std::move(candidates), keep ? &*keep : nullptr, &deferred);
+  const std::size_t merges = merge_uniform(forest_, merge_candidates_, merge, &deferred);
+  // What the budget left stays queued (and is flagged again without repeats).
+  std::vector<NodeId> rest = std::move(merge_candidates_);
+  merge_candidates_.clear();
+  for (NodeId id : rest) enqueue(id);
   for (NodeId id : deferred) {
     if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
     if (queued_[id]) continue;
@@ -203,15 +227,35 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
 
 bool PaintedMesh::end_stroke() {
   if (!stroke_open_) return false;
-  merge_outside(std::nullopt);
+  queue_merge_candidates();
+  // The brush is off: every waiting family is due.
+  for (auto& [due, bucket] : merge_wait_) {
+    merge_candidates_.insert(merge_candidates_.end(), bucket.begin(), bucket.end());
+  }
+  merge_wait_.clear();
   forest_.attach_log(nullptr);
   const bool kept = history_.commit_step();
   stroke_log_ = nullptr;
   stroke_open_ = false;
   previous_.reset();
   previous_influence_.reset();
-  merge_candidates_.clear();
   return kept;
+}
+
+std::size_t PaintedMesh::settle() {
+  if (stroke_open_ || settled()) return 0;
+  if (history_.redo_count() > 0) {
+    // Cannot happen through this class (undo settles first), but merging now
+    // would break the steps that redo replays: leave the families split.
+    clear_pending();
+    return 0;
+  }
+  // The merges finish the newest step, so undo takes them back with it.
+  forest_.attach_log(history_.newest_step());
+  for (NodeId id : merge_candidates_) queued_[id] = 0;
+  const std::size_t merges = merge_uniform(forest_, merge_candidates_);
+  forest_.attach_log(nullptr);
+  return merges;
 }
 
 SampleResult PaintedMesh::paint_stroke(const Stroke& stroke) {
@@ -227,20 +271,31 @@ SampleResult PaintedMesh::paint_stroke(const Stroke& stroke) {
     }
   } catch (...) {
     // A bad sample aborts the whole stroke: take back what it already did.
-    if (end_stroke()) history_.undo(forest_);
+    if (end_stroke()) undo();
     throw;
   }
   end_stroke();
+  total.merges += settle();
   return total;
 }
 
 bool PaintedMesh::undo() {
   if (stroke_open_) end_stroke();
-  return history_.undo(forest_);
+  settle();
+  const EditLog* step = history_.newest_step();
+  if (!history_.undo(forest_)) return false;
+  for (const ForestEdit& e : *step) {
+    if (e.kind != ForestEdit::Kind::kMerge) continue;
+    resettle_.push_back(e.first);
+    if (e.second != kNone) resettle_.push_back(e.second);
+  }
+  return true;
 }
 
 bool PaintedMesh::redo() {
   if (stroke_open_) end_stroke();
+  settle();
+  resettle_.clear();
   return history_.redo(forest_);
 }
 

@@ -59,14 +59,6 @@ TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3
   return best;
 }
 
-double point_segment_distance_squared(const Vec3& p, const Vec3& s0, const Vec3& s1, double* t) {
-  const Vec3 d = s1 - s0;
-  const double len2 = d.squaredNorm();
-  double u = len2 > 0.0 ? std::clamp((p - s0).dot(d) / len2, 0.0, 1.0) : 0.0;
-  if (t) *t = u;
-  return (p - (s0 + u * d)).squaredNorm();
-}
-
 double segment_segment_distance_squared(const Vec3& p0, const Vec3& p1, const Vec3& q0,
                                         const Vec3& q1) {
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
@@ -116,14 +108,6 @@ double segment_triangle_distance_squared(const Vec3& s0, const Vec3& s1, const V
   best = std::min(best, segment_segment_distance_squared(s0, s1, b, c));
   best = std::min(best, segment_segment_distance_squared(s0, s1, c, a));
   return best;
-}
-
-bool Capsule::may_meet_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
-  const Vec3 g = (a + b + c) / 3.0;
-  const double spread = std::sqrt(
-      std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
-  const double reach = radius + spread;
-  return point_segment_distance_squared(g, start, end) <= reach * reach;
 }
 
 bool Capsule::meets_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {

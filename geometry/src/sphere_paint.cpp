@@ -16,8 +16,11 @@ bool passes_rule(const SubdivisionForest& forest, NodeId leaf, const ToolSweep& 
   if (!sweep.tool.contains(c[0]) || !sweep.tool.contains(c[1]) || !sweep.tool.contains(c[2])) {
     return false;
   }
+  // Same sign test as the unit normal's, without its square root or a second
+  // fetch of the corners.
   const Vec3 centroid = (c[0] + c[1] + c[2]) / 3.0;
-  return forest.normal(leaf).dot(force_at(sweep, centroid)) > 0.0;
+  const Vec3 area_normal = (c[1] - c[0]).cross(c[2] - c[0]);
+  return area_normal.dot(force_at(sweep, centroid)) > 0.0;
 }
 
 }  // namespace

@@ -122,11 +122,6 @@ std::size_t SubdivisionForest::memory_bytes() const {
          free_blocks_.capacity() * sizeof(NodeId) + free_vertices_.capacity() * sizeof(VertexId);
 }
 
-std::array<Vec3, 3> SubdivisionForest::corners(NodeId id) const {
-  const ForestNode& n = nodes_[id];
-  return {positions_[n.v[0]], positions_[n.v[1]], positions_[n.v[2]]};
-}
-
 Vec3 SubdivisionForest::normal(NodeId id) const {
   const auto c = corners(id);
   const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);

@@ -74,10 +74,43 @@ TEST(MergeBack, NodesInTheKeptRegionAreDeferred) {
   ASSERT_TRUE(forest.refine_leaf(0));
   const Capsule keep{Vec3(0.5, 0.5, 0), Vec3(0.5, 0.5, 0), 0.1};
   std::vector<NodeId> deferred;
-  EXPECT_EQ(merge_uniform(forest, {0, 1}, &keep, &deferred), 0u);
+  std::vector<NodeId> candidates{0, 1};
+  EXPECT_EQ(merge_uniform(forest, candidates, MergeOptions{&keep}, &deferred), 0u);
   EXPECT_EQ(deferred.size(), 2u);
   EXPECT_EQ(merge_uniform(forest, deferred), 1u);
   EXPECT_EQ(forest.leaf_count(), 2u);
+}
+
+TEST(MergeBack, ABudgetLeavesTheRestForLater) {
+  // A 4x4 grid refined twice everywhere, all one material: everything can
+  // merge, but one visit per call merges at most one family.
+  SubdivisionForest forest(test::flat_grid(4, 1.0));
+  for (int round = 0; round < 2; ++round) {
+    const std::size_t n = forest.node_capacity();
+    for (NodeId id = 0; id < n; ++id) {
+      if (forest.node(id).alive && forest.node(id).is_leaf()) forest.refine_leaf(id);
+    }
+  }
+  const std::size_t refined = forest.leaf_count();
+  ASSERT_GT(refined, 4u * 4u * 2u * 3u);
+  std::vector<NodeId> candidates;
+  for (NodeId id = 0; id < forest.node_capacity(); ++id) {
+    if (forest.node(id).alive && !forest.node(id).is_leaf()) candidates.push_back(id);
+  }
+  const std::size_t before = candidates.size();
+  std::size_t merges = merge_uniform(forest, candidates, MergeOptions{nullptr, 1});
+  EXPECT_LE(merges, 1u);
+  EXPECT_GE(candidates.size(), before - 1);
+  std::size_t calls = 1;
+  while (!candidates.empty()) {
+    merges += merge_uniform(forest, candidates, MergeOptions{nullptr, 5});
+    ++calls;
+  }
+  EXPECT_GT(calls, before / 5);
+  EXPECT_EQ(forest.leaf_count(), 4u * 4u * 2u);  // back to the base grid
+  // Each merge removes one leaf (a border edge) or two (a pair).
+  EXPECT_GE(merges, (refined - forest.leaf_count()) / 2);
+  EXPECT_LE(merges, refined - forest.leaf_count());
 }
 
 }  // namespace

@@ -50,7 +50,14 @@ TEST(PaintedMesh, TenThousandRandomStrokesKeepAClosedMeshClosed) {
         s.samples.push_back(sample_at(surface.closest_point(p).point, r, m));
         p = (p + r * Vec3(n(rng), n(rng), n(rng))).normalized();
       }
-      mesh.paint_stroke(s);
+      if (rng() % 2) {
+        mesh.paint_stroke(s);
+      } else {
+        // Sample by sample, leaving the stroke's merges to later samples.
+        mesh.begin_stroke();
+        for (const StrokeSample& sample : s.samples) mesh.add_sample(sample);
+        mesh.end_stroke();
+      }
     }
     peak_leaves = std::max(peak_leaves, mesh.forest().leaf_count());
     if (i % 1000 == 999) {
@@ -96,6 +103,71 @@ TEST(PaintedMesh, MemoryFollowsDetailNotHistory) {
   for (int i = 1; i < 50; ++i) mesh.paint_stroke(Stroke{i, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
   mesh.paint_stroke(Stroke{99, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   EXPECT_EQ(mesh.forest().leaf_count(), after_first);
+}
+
+// A stroke of `count` samples along +x from `from`, painted sample by sample.
+void paint_line(PaintedMesh& mesh, const Vec3& from, int count, double radius, Material m) {
+  mesh.begin_stroke();
+  for (int i = 0; i < count; ++i) {
+    mesh.add_sample(sample_at(from + Vec3(0.5 * radius * i, 0, 0), radius, m));
+  }
+  mesh.end_stroke();
+}
+
+TEST(PaintedMesh, LiftingTheBrushLeavesMergesThatSettleFinishesInTheSameStep) {
+  PaintedMesh mesh(test::flat_grid(8, 8.0));
+  const SubdivisionForest before = mesh.forest();
+  paint_line(mesh, Vec3(2.1, 3.9, 0), 6, 0.6, 1);
+  EXPECT_FALSE(mesh.settled());
+  const std::size_t unsettled = mesh.forest().leaf_count();
+  const std::size_t merges = mesh.settle();
+  EXPECT_GT(merges, 0u);
+  EXPECT_TRUE(mesh.settled());
+  EXPECT_LT(mesh.forest().leaf_count(), unsettled);
+  const SubdivisionForest settled = mesh.forest();
+  EXPECT_EQ(mesh.history().undo_count(), 1u);  // the merges joined the stroke's step
+  ASSERT_TRUE(mesh.undo());
+  EXPECT_TRUE(mesh.forest() == before);
+  ASSERT_TRUE(mesh.redo());
+  EXPECT_TRUE(mesh.forest() == settled);
+}
+
+TEST(PaintedMesh, UndoSettlesFirstSoItTakesBackTheWholeStroke) {
+  PaintedMesh mesh(test::flat_grid(8, 8.0));
+  paint_line(mesh, Vec3(2.1, 2.1, 0), 4, 0.6, 2);
+  mesh.settle();
+  const SubdivisionForest after_first = mesh.forest();
+  paint_line(mesh, Vec3(2.1, 5.9, 0), 4, 0.6, 1);
+  ASSERT_FALSE(mesh.settled());
+  ASSERT_TRUE(mesh.undo());
+  EXPECT_TRUE(mesh.forest() == after_first);
+}
+
+TEST(PaintedMesh, LaterSamplesFinishAFinishedStrokesMergesAFewAtATime) {
+  BrushOptions options;
+  options.settle_visits_per_sample = 40;
+  PaintedMesh spread(test::flat_grid(8, 8.0), options);
+  PaintedMesh reference(test::flat_grid(8, 8.0));
+  paint_line(spread, Vec3(1.1, 1.9, 0), 6, 0.5, 1);
+  paint_line(reference, Vec3(1.1, 1.9, 0), 6, 0.5, 1);
+  reference.settle();
+  ASSERT_FALSE(spread.settled());
+  // A second stroke far away: each of its samples takes a share of the backlog.
+  int samples = 0;
+  spread.begin_stroke();
+  reference.begin_stroke();
+  for (; samples < 400 && !(spread.settled() && samples > 0); ++samples) {
+    const StrokeSample s = sample_at(Vec3(6.5, 6.5, 0), 0.5, 2);
+    spread.add_sample(s);
+    reference.add_sample(s);
+  }
+  spread.end_stroke();
+  reference.end_stroke();
+  EXPECT_GT(samples, 3);  // spread over several samples, not done in one
+  spread.settle();
+  reference.settle();
+  EXPECT_EQ(spread.forest().leaf_count(), reference.forest().leaf_count());
+  EXPECT_EQ(spread.material_areas(), reference.material_areas());
 }
 
 }  // namespace

@@ -93,7 +93,7 @@ TEST(SubdivisionForest, RandomRefinementKeepsClosedMeshClosedAndAnglesBounded) {
 TEST(SubdivisionForest, EditsInvertExactly) {
   SubdivisionForest forest(box(Vec3(0, 0, 0), Vec3(2, 1, 1)));
   const SubdivisionForest initial = forest;
-  std::vector<ForestEdit> log;
+  EditLog log;
   forest.attach_log(&log);
   std::mt19937 rng(11);
   for (int step = 0; step < 400; ++step) {

@@ -19,9 +19,14 @@ class PaintHistory {
 
   // Starts recording into a fresh step; the returned log is what the forest
   // must be attached to. Starting a step discards the redo side.
-  std::vector<ForestEdit>& begin_step();
+  EditLog& begin_step();
   // Ends the step; a step without edits is dropped. Returns whether it was kept.
   bool commit_step();
+
+  // The step undo() would invert next, or nullptr. Work that finishes a step
+  // after it was committed (merges left over from its stroke) is appended
+  // here, which is only allowed while nothing can be redone.
+  EditLog* newest_step() { return cursor_ > 0 ? &steps_[cursor_ - 1] : nullptr; }
 
   bool undo(SubdivisionForest& forest);
   bool redo(SubdivisionForest& forest);
@@ -31,9 +36,9 @@ class PaintHistory {
 
  private:
   std::size_t max_steps_;
-  std::deque<std::vector<ForestEdit>> steps_;
+  std::deque<EditLog> steps_;
   std::size_t cursor_ = 0;  // steps_[0, cursor_) can be undone
-  std::vector<ForestEdit> recording_;
+  EditLog recording_;
 };
 
 }  // namespace shotpaint

@@ -27,6 +27,9 @@ struct BrushOptions {
   // R_tool of it.
   double contact_factor = 0.5;
   std::size_t undo_steps = 500;
+  // Merges a finished stroke leaves behind are spread over later samples:
+  // each sample looks at up to this many of them besides its own work.
+  std::size_t settle_visits_per_sample = 3000;
 };
 
 struct SampleResult {
@@ -53,11 +56,19 @@ class PaintedMesh {
   // finite, between 1e-6 and 10 times the part's diagonal) and material.
   void begin_stroke();
   SampleResult add_sample(const StrokeSample& sample);
-  // Merges what the stroke left behind and closes the undo step. Returns
-  // whether the stroke changed anything (and so became an undo step).
+  // Closes the undo step. Returns whether the stroke changed anything (and
+  // so became an undo step). What the stroke left that could merge back is
+  // not merged here, so lifting the brush stays as cheap as a sample: later
+  // samples (a few thousand families each) or settle() finish it, and the
+  // merges count as part of this step.
   bool end_stroke();
   bool stroke_open() const { return stroke_open_; }
-  // begin_stroke + every sample + end_stroke.
+  // Between strokes: does every merge still pending. Returns the number of
+  // merges. Called by undo, redo and paint_stroke; call it before saving or
+  // counting triangles. Does nothing while a stroke is open.
+  std::size_t settle();
+  bool settled() const { return merge_candidates_.empty() && merge_wait_.empty(); }
+  // begin_stroke + every sample + end_stroke + settle.
   SampleResult paint_stroke(const Stroke& stroke);
 
   bool undo();
@@ -77,7 +88,8 @@ class PaintedMesh {
   Vec3 surface_normal(const SurfaceHit& hit) const;
   void validate(const StrokeSample& sample) const;
   void queue_merge_candidates();
-  void enqueue(NodeId id);
+  bool enqueue(NodeId id);
+  void clear_pending();
   std::size_t merge_outside(const std::optional<Capsule>& keep);
 
   std::unique_ptr<TriangleMesh> base_;  // stable address for the BVH
@@ -88,7 +100,7 @@ class PaintedMesh {
   SubdivisionForest forest_;
   PaintHistory history_;
   bool stroke_open_ = false;
-  std::vector<ForestEdit>* stroke_log_ = nullptr;
+  EditLog* stroke_log_ = nullptr;
   std::size_t log_scanned_ = 0;
   // Families that could merge but lie in the brush's region wait here, keyed
   // by how far along the stroke the brush must travel before they can have
@@ -102,6 +114,9 @@ class PaintedMesh {
   std::optional<Capsule> previous_influence_;
   std::vector<NodeId> merge_candidates_;
   std::vector<std::uint8_t> queued_;  // per node: already in merge_candidates_
+  // After an undo: families the undone step had merged, which are split again
+  // and may merge once a new step can record it (redo is then gone).
+  std::vector<NodeId> resettle_;
   std::vector<std::uint32_t> roots_scratch_;
   PaintScratch paint_scratch_;
 };

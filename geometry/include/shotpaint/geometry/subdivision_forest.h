@@ -13,14 +13,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "shotpaint/geometry/edit_log.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint {
 
-using NodeId = std::uint32_t;
 using VertexId = std::uint32_t;
-using Material = std::uint8_t;
-inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 inline constexpr std::uint8_t kLeaf = 3;          // ForestNode::split_vertex of a leaf
 inline constexpr Material kInternal = 0xFF;       // material field of an internal node
 inline constexpr Material kMaxMaterials = 64;     // ids 0..63 (PrusaSlicer reads up to 15)
@@ -39,18 +37,6 @@ struct ForestNode {
   std::uint8_t alive;
   bool is_leaf() const { return split_vertex == kLeaf; }
   bool operator==(const ForestNode&) const = default;
-};
-
-// One logged primitive edit, enough to replay or invert it exactly.
-struct ForestEdit {
-  enum class Kind : std::uint8_t { kBisect, kMerge, kSetMaterial };
-  Kind kind;
-  std::uint8_t appended = 0;    // kBisect: bit 0 vertex, bit 1 first block, bit 2 second block
-  std::uint8_t split_vertex = 0;  // kBisect/kMerge: split_vertex of `first`
-  Material old_material = 0;    // kSetMaterial
-  Material new_material = 0;    // kSetMaterial
-  NodeId first = kNone;         // kBisect/kMerge: the node whose edge is split; kSetMaterial: leaf
-  NodeId second = kNone;        // kBisect/kMerge: the node across that edge, or kNone
 };
 
 class SubdivisionForest {
@@ -77,7 +63,10 @@ class SubdivisionForest {
   int longest_edge(NodeId id) const;
   double longest_edge_length(NodeId id) const;
   // Corner positions of a node.
-  std::array<Vec3, 3> corners(NodeId id) const;
+  std::array<Vec3, 3> corners(NodeId id) const {
+    const ForestNode& n = nodes_[id];
+    return {positions_[n.v[0]], positions_[n.v[1]], positions_[n.v[2]]};
+  }
   // Unit normal of a node (all nodes of one tree share their base triangle's plane).
   Vec3 normal(NodeId id) const;
   double area(NodeId id) const;
@@ -99,7 +88,7 @@ class SubdivisionForest {
   NodeId locate_leaf(NodeId root, const Vec3& point) const;
 
   // Edit log: while a log is attached every primitive edit is appended to it.
-  void attach_log(std::vector<ForestEdit>* log) { log_ = log; }
+  void attach_log(EditLog* log) { log_ = log; }
   void apply(const ForestEdit& edit);          // redo one edit
   void apply_inverse(const ForestEdit& edit);  // undo one edit
 
@@ -159,7 +148,7 @@ class SubdivisionForest {
   std::vector<Vec3> positions_;
   std::vector<NodeId> free_blocks_;
   std::vector<VertexId> free_vertices_;
-  std::vector<ForestEdit>* log_ = nullptr;
+  EditLog* log_ = nullptr;
 };
 
 }  // namespace shotpaint
