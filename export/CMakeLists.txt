@@ -1,3 +1,4 @@
+add_subdirectory(curves)
 # File output and the `shotpaint` command line. (B-rep export with OpenCASCADE
 # arrives with the multi-shot molding work; it will live here in its own
 # translation units.)

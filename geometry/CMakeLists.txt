@@ -2,6 +2,9 @@
 # file formats. No FreeCAD, OCCT or haptics here.
 add_library(shotpaint_geometry
   src/atomic_file.cpp
+  src/boundary_trace.cpp
+  src/catmull_rom.cpp
+  src/corner_filter.cpp
   src/default_part.cpp
   src/leaf_mesh.cpp
   src/materials.cpp
@@ -23,6 +26,7 @@ add_library(shotpaint_geometry
   src/stroke_file.cpp
   src/subdivision.cpp
   src/subdivision_forest.cpp
+  src/surface_projection.cpp
   src/triangle_bvh.cpp
 )
 target_include_directories(shotpaint_geometry PUBLIC include)

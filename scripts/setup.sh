@@ -7,7 +7,11 @@ set -euo pipefail
 profile="${1:-build}"
 packages=(g++ cmake ninja-build ccache pkg-config python3
           libeigen3-dev libopenmesh-dev nlohmann-json3-dev libcli11-dev libzip-dev libpugixml-dev
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev
+          # OpenCASCADE for STEP/IGES export; its CMake targets link libtbb.so,
+          # which libocct-foundation-dev does not pull in.
+          libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
+          libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev)
 if [ "$profile" = test ]; then
   packages+=(prusa-slicer)
 elif [ "$profile" != build ]; then

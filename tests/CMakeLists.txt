@@ -2,6 +2,9 @@
 set(SHOTPAINT_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/meshes")
 
 add_executable(geometry_tests
+  geometry/boundary_trace_test.cpp
+  geometry/catmull_rom_test.cpp
+  geometry/corner_filter_test.cpp
   geometry/default_part_test.cpp
   geometry/materials_test.cpp
   geometry/merge_back_test.cpp
@@ -17,6 +20,7 @@ add_executable(geometry_tests
   geometry/stroke_file_test.cpp
   geometry/subdivision_forest_test.cpp
   geometry/subdivision_test.cpp
+  geometry/surface_projection_test.cpp
   geometry/triangle_bvh_test.cpp
 )
 target_include_directories(geometry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -37,4 +41,10 @@ if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
   set_tests_properties(cli_tests PROPERTIES
     ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
     TIMEOUT 900)
+endif()
+
+# File export tests (boundary curves as JSON, OBJ, STEP, IGES) live with the
+# export folder, which is built with the command line.
+if(SHOTPAINT_BUILD_CLI)
+  add_subdirectory(export)
 endif()
