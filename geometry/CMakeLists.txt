@@ -2,9 +2,11 @@
 # file formats. No FreeCAD, OCCT or haptics here.
 add_library(shotpaint_geometry
   src/atomic_file.cpp
+  src/boundary_curves.cpp
   src/boundary_trace.cpp
   src/catmull_rom.cpp
   src/corner_filter.cpp
+  src/curve_repaint.cpp
   src/default_part.cpp
   src/leaf_mesh.cpp
   src/materials.cpp

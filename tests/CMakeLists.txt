@@ -2,9 +2,11 @@
 set(SHOTPAINT_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/meshes")
 
 add_executable(geometry_tests
+  geometry/boundary_curves_test.cpp
   geometry/boundary_trace_test.cpp
   geometry/catmull_rom_test.cpp
   geometry/corner_filter_test.cpp
+  geometry/curve_repaint_test.cpp
   geometry/default_part_test.cpp
   geometry/materials_test.cpp
   geometry/merge_back_test.cpp

@@ -50,6 +50,8 @@ class PaintedMesh {
   // For loaders that rebuild a saved painting; clears the history.
   SubdivisionForest& forest_for_loading();
   const BrushOptions& options() const { return options_; }
+  // The base mesh's BVH (contact queries, projection onto the surface).
+  const TriangleBvh& surface() const { return bvh_; }
   double diagonal() const { return diagonal_; }
 
   // A stroke is one undo step. Samples validate their radius (positive,
@@ -70,6 +72,24 @@ class PaintedMesh {
   bool settled() const { return merge_candidates_.empty() && merge_wait_.empty(); }
   // begin_stroke + every sample + end_stroke + settle.
   SampleResult paint_stroke(const Stroke& stroke);
+
+  // Runs `edit` on the forest as one undo step, like a stroke: it must change
+  // the forest only through its logged edits (set_material, refine_leaf,
+  // try_merge, bisect_pair). Uniform families it leaves are merged back. If it
+  // throws, what it did is taken back. Returns whether it changed anything.
+  template <class F>
+  bool edit_as_step(F&& edit) {
+    begin_stroke();
+    try {
+      edit(forest_);
+    } catch (...) {
+      if (end_stroke()) undo();
+      throw;
+    }
+    const bool kept = end_stroke();
+    settle();
+    return kept;
+  }
 
   bool undo();
   bool redo();

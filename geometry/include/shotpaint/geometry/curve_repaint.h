@@ -1,0 +1,31 @@
+// Repainting to the smooth curves: the leaf triangles are cut along each
+// smooth boundary and every piece takes the material on its side, so the
+// painted regions' boundaries become exactly the smooth curves (and the
+// painted area stops being a staircase). The result is a new, finer mesh.
+#pragma once
+
+#include <vector>
+
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/leaf_mesh.h"
+
+namespace shotpaint {
+
+struct RepaintOptions {
+  // Cut points closer than this (relative to the part's diagonal) to an
+  // existing vertex snap to it, so no sliver triangles are made.
+  double snap_fraction = 1e-9;
+};
+
+struct RepaintResult {
+  LeafMesh mesh;                  // cut mesh; base_of still names the original base triangle
+  std::size_t cut_triangles = 0;  // leaf triangles the curves crossed
+};
+
+// Precondition: `curves` were made from `leaves` (smooth_boundaries). Throws
+// InvalidInputError when a curve cannot be followed across the mesh (it leaves
+// the surface, or crosses itself or another curve other than at shared ends).
+RepaintResult repaint_to_curves(const LeafMesh& leaves, const std::vector<SmoothBoundary>& curves,
+                                const RepaintOptions& options = {});
+
+}  // namespace shotpaint
