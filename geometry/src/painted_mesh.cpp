@@ -202,10 +202,11 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
 
   const Capsule influence{start, s.position, options_.influence_factor * radius};
   roots_scratch_.clear();
-  bvh_.overlapping(influence.bounds(), roots_scratch_);
   RefineOptions refine;
   refine.max_edge_length = options_.edge_factor * radius;
   if (joined) refine.already_refined = previous_influence_;
+  // Base triangles wholly inside the previous region were refined then.
+  bvh_.meeting(influence, roots_scratch_, joined ? &*previous_influence_ : nullptr);
   result.leaves_added = refine_region(forest_, influence, roots_scratch_, refine).leaves_added;
 
   const Capsule tool{start, s.position, radius};

@@ -110,6 +110,21 @@ SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance) const 
   return hit;
 }
 
+namespace {
+
+// All eight corners inside a convex region means the whole box is.
+bool box_inside(const Box3& b, const Capsule& c) {
+  if ((b.max - b.min).squaredNorm() > 4.0 * c.radius * c.radius) return false;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 corner((k & 1) ? b.max.x() : b.min.x(), (k & 2) ? b.max.y() : b.min.y(),
+                      (k & 4) ? b.max.z() : b.min.z());
+    if (!c.contains(corner)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) const {
   if (nodes_.empty()) return;
   std::uint32_t stack[128];
@@ -124,6 +139,41 @@ void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) 
         Box3 tri_box;
         for (std::uint32_t v : mesh_.triangles[order_[i]]) tri_box.extend(mesh_.positions[v]);
         if (boxes_overlap(tri_box, box)) out.push_back(order_[i]);
+      }
+      continue;
+    }
+    stack[top++] = node.first;
+    stack[top++] = index + 1;
+  }
+}
+
+void TriangleBvh::meeting(const Capsule& region, std::vector<std::uint32_t>& out,
+                          const Capsule* skip_inside) const {
+  if (nodes_.empty()) return;
+  // Boxes are pruned against the capsule's bounding sphere (cheap and
+  // conservative for the short segments a stroke sample sweeps), triangles
+  // with the capsule's own conservative test.
+  const Vec3 centre = 0.5 * (region.start + region.end);
+  const double reach = region.radius + 0.5 * (region.end - region.start).norm();
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const std::uint32_t index = stack[--top];
+    const Node& node = nodes_[index];
+    const Vec3 nearest = centre.cwiseMax(node.box.min).cwiseMin(node.box.max);
+    if ((nearest - centre).squaredNorm() > reach * reach) continue;
+    if (skip_inside && box_inside(node.box, *skip_inside)) continue;
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const Tri& t = mesh_.triangles[order_[i]];
+        const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
+        if (!region.may_meet_triangle(a, b, c)) continue;
+        if (skip_inside && skip_inside->contains(a) && skip_inside->contains(b) &&
+            skip_inside->contains(c)) {
+          continue;
+        }
+        out.push_back(order_[i]);
       }
       continue;
     }

@@ -64,5 +64,38 @@ TEST(TriangleBvh, OverlapQueryFindsEveryTriangleWhoseBoxOverlaps) {
   EXPECT_GT(expected, 10u);
 }
 
+TEST(TriangleBvh, CapsuleQueryFindsWhatMeetsItExceptWhatLiesInsideTheOldOne) {
+  const TriangleMesh mesh = test::sphere(4);
+  const TriangleBvh bvh(mesh);
+  const Capsule now{Vec3(0.3, 0.2, 0.9), Vec3(0.45, 0.25, 0.85), 0.5};
+  const Capsule before{Vec3(0.25, 0.2, 0.92), Vec3(0.3, 0.2, 0.9), 0.5};
+  std::vector<std::uint32_t> all, fresh;
+  bvh.meeting(now, all);
+  bvh.meeting(now, fresh, &before);
+  std::sort(all.begin(), all.end());
+  std::sort(fresh.begin(), fresh.end());
+  std::size_t meets = 0, inside = 0;
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Vec3& a = mesh.positions[mesh.triangles[t][0]];
+    const Vec3& b = mesh.positions[mesh.triangles[t][1]];
+    const Vec3& c = mesh.positions[mesh.triangles[t][2]];
+    const bool listed = std::binary_search(all.begin(), all.end(), t);
+    // Every triangle that truly meets the capsule is listed; listed ones at
+    // least pass the conservative test.
+    if (now.meets_triangle(a, b, c)) {
+      ++meets;
+      EXPECT_TRUE(listed) << t;
+    }
+    if (listed) EXPECT_TRUE(now.may_meet_triangle(a, b, c)) << t;
+    const bool in = before.contains(a) && before.contains(b) && before.contains(c);
+    inside += listed && in;
+    EXPECT_EQ(std::binary_search(fresh.begin(), fresh.end(), t), listed && !in) << t;
+  }
+  EXPECT_GT(meets, 100u);
+  EXPECT_LT(all.size(), mesh.triangles.size() / 2);
+  EXPECT_GT(inside, 50u);
+  EXPECT_GT(fresh.size(), 10u);
+}
+
 }  // namespace
 }  // namespace shotpaint

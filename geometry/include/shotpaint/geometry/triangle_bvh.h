@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint {
@@ -29,6 +30,12 @@ class TriangleBvh {
                            double max_distance = std::numeric_limits<double>::infinity()) const;
   // Appends to `out` every triangle whose bounding box overlaps `box`.
   void overlapping(const Box3& box, std::vector<std::uint32_t>& out) const;
+  // Appends every triangle that may meet `region` (Capsule::may_meet_triangle,
+  // so a superset of those that do), except triangles lying wholly inside
+  // `skip_inside` when given: a brush that moved a little only needs what its
+  // region newly reaches.
+  void meeting(const Capsule& region, std::vector<std::uint32_t>& out,
+               const Capsule* skip_inside = nullptr) const;
   std::size_t memory_bytes() const;
 
  private:
