@@ -15,3 +15,12 @@ target_compile_definitions(paint_bench PRIVATE
   SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
   SHOTPAINT_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# Region boundaries (trace, corner filter, smoothing and projection) on the
+# painted 1.1M-triangle bunny; see docs/boundaries.md.
+add_executable(boundary_bench
+  bench_meshes.cpp
+  boundary_bench.cpp
+)
+target_link_libraries(boundary_bench PRIVATE shotpaint_geometry benchmark::benchmark_main)
+target_compile_definitions(boundary_bench PRIVATE SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}")

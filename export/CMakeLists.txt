@@ -8,7 +8,9 @@ add_executable(shotpaint
   cli/demo_command.cpp
   cli/info_command.cpp
   cli/paint_command.cpp
+  cli/boundary_command.cpp
 )
 target_include_directories(shotpaint PRIVATE cli)
-target_link_libraries(shotpaint PRIVATE shotpaint_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shotpaint RUNTIME DESTINATION bin)

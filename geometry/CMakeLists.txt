@@ -4,9 +4,11 @@ add_library(shotpaint_geometry
   src/atomic_file.cpp
   src/boundary_curves.cpp
   src/boundary_trace.cpp
+  src/boundary_trim.cpp
   src/catmull_rom.cpp
   src/corner_filter.cpp
   src/curve_repaint.cpp
+  src/curve_repaint_split.cpp
   src/default_part.cpp
   src/leaf_mesh.cpp
   src/materials.cpp

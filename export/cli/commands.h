@@ -9,5 +9,6 @@ namespace shotpaint::cli {
 void add_paint_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_boundary_command(CLI::App& app);
 
 }  // namespace shotpaint::cli

@@ -301,8 +301,12 @@ TEST(CornerFilter, RepeatsUntilStableAndHonoursMaxPasses) {
   EXPECT_EQ(r.reverted, static_cast<std::size_t>(2 * (height - 1)));
   EXPECT_GT(r.passes, static_cast<std::size_t>(2 * (height - 1)));
   for (NodeId id : live_leaves(full)) {
-    if (centroid(full, id).y() > 4.0) EXPECT_EQ(full.node(id).material, 0) << id;
-    if (centroid(full, id).y() < 3.0) EXPECT_EQ(full.node(id).material, 1) << id;
+    if (centroid(full, id).y() > 4.0) {
+      EXPECT_EQ(full.node(id).material, 0) << id;
+    }
+    if (centroid(full, id).y() < 3.0) {
+      EXPECT_EQ(full.node(id).material, 1) << id;
+    }
   }
   EXPECT_EQ(count_sharp_tips(full, 135.0), 0u);
   const CornerFilterResult again = filter_sharp_corners(full);

@@ -1,1 +1,420 @@
-// placeholder
+#include "shotpaint/geometry/curve_repaint.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include "paint_test_meshes.h"
+#include "shotpaint/geometry/boundary_trace.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/primitive_distance.h"
+
+namespace shotpaint {
+namespace {
+
+using test::sample_at;
+
+struct Painted {
+  LeafMesh leaves;
+  std::vector<SmoothBoundary> curves;
+  std::size_t base_triangles = 0;
+};
+
+// Paints `strokes` on `base` and takes the smooth boundaries, as the command
+// line's --repaint does.
+Painted paint(const TriangleMesh& base, const std::vector<Stroke>& strokes) {
+  PaintedMesh mesh(base);
+  for (const Stroke& s : strokes) mesh.paint_stroke(s);
+  Painted p;
+  p.leaves = extract_leaf_mesh(mesh.forest());
+  p.curves = smooth_boundaries(p.leaves, mesh.surface());
+  p.base_triangles = base.triangles.size();
+  return p;
+}
+
+Stroke dab(const Vec3& p, double r, Material m) { return Stroke{0, {sample_at(p, r, m)}}; }
+
+double triangle_area(const TriangleMesh& m, const Tri& t) {
+  return 0.5 * (m.positions[t[1]] - m.positions[t[0]])
+                   .cross(m.positions[t[2]] - m.positions[t[0]])
+                   .norm();
+}
+
+double area_of(const LeafMesh& l, const std::function<bool(Material)>& which) {
+  double area = 0.0;
+  for (std::size_t t = 0; t < l.mesh.triangles.size(); ++t) {
+    if (which(l.materials[t])) area += triangle_area(l.mesh, l.mesh.triangles[t]);
+  }
+  return area;
+}
+double painted_area(const LeafMesh& l) {
+  return area_of(l, [](Material m) { return m != 0; });
+}
+double material_area(const LeafMesh& l, Material k) {
+  return area_of(l, [k](Material m) { return m == k; });
+}
+
+// Shoelace area in the z = 0 plane; positive counter-clockwise.
+double polygon_area(const std::vector<Vec3>& p) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Vec3 &a = p[k], &b = p[(k + 1) % p.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice;
+}
+
+double distance_to_polyline(const Vec3& x, const std::vector<Vec3>& p, bool closed) {
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t segments = closed ? p.size() : p.size() - 1;
+  for (std::size_t k = 0; k < segments; ++k) {
+    best = std::min(best, point_segment_distance_squared(x, p[k], p[(k + 1) % p.size()]));
+  }
+  return std::sqrt(best);
+}
+
+// The output keeps each base triangle's area and names only real bases, and
+// no triangle is degenerate.
+void expect_same_base_areas(const LeafMesh& in, const LeafMesh& out, std::size_t base_count) {
+  ASSERT_EQ(out.materials.size(), out.mesh.triangles.size());
+  ASSERT_EQ(out.base_of.size(), out.mesh.triangles.size());
+  std::map<std::uint32_t, double> before, after;
+  for (std::size_t t = 0; t < in.mesh.triangles.size(); ++t) {
+    before[in.base_of[t]] += triangle_area(in.mesh, in.mesh.triangles[t]);
+  }
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t t = 0; t < out.mesh.triangles.size(); ++t) {
+    ASSERT_LT(out.base_of[t], base_count);
+    const double a = triangle_area(out.mesh, out.mesh.triangles[t]);
+    smallest = std::min(smallest, a);
+    after[out.base_of[t]] += a;
+  }
+  EXPECT_GT(smallest, 0.0);
+  ASSERT_EQ(before.size(), after.size());
+  for (const auto& [base, area] : before) EXPECT_NEAR(after[base], area, 1e-12 * area) << base;
+}
+
+// Traced from the repainted mesh, the boundaries are the smooth curves: every
+// traced vertex lies on its curve and every curve point is a traced vertex.
+void expect_boundaries_follow(const LeafMesh& out, const std::vector<SmoothBoundary>& curves,
+                              double tolerance) {
+  const std::vector<BoundaryCurve> traced = trace_boundaries(out);
+  ASSERT_EQ(traced.size(), curves.size());
+  double worst = 0.0;
+  for (const SmoothBoundary& c : curves) {
+    const BoundaryCurve* match = nullptr;
+    for (const BoundaryCurve& t : traced) {
+      if (t.left == c.traced.left && t.right == c.traced.right && t.closed == c.traced.closed &&
+          distance_to_polyline(t.points[0], c.points, c.traced.closed) <= tolerance) {
+        match = &t;
+      }
+    }
+    ASSERT_NE(match, nullptr) << "no traced boundary follows a curve " << int(c.traced.left) << "|"
+                              << int(c.traced.right);
+    for (const Vec3& v : match->points) {
+      worst = std::max(worst, distance_to_polyline(v, c.points, c.traced.closed));
+    }
+    for (const Vec3& p : c.points) {
+      EXPECT_LE(distance_to_polyline(p, match->points, match->closed), tolerance);
+    }
+    EXPECT_GT(match->points.size(), c.points.size() / 2);
+  }
+  std::printf("  traced boundary vertices lie within %.3g of the smooth curves\n", worst);
+  EXPECT_LE(worst, tolerance);
+}
+
+// On a closed mesh every edge is used twice, once each way.
+void expect_closed(const TriangleMesh& m) {
+  const test::EdgeCensus c = test::census(m);
+  EXPECT_EQ(c.boundary, 0u);
+  EXPECT_EQ(c.non_manifold, 0u);
+  EXPECT_EQ(c.misoriented, 0u);
+}
+
+// Unit-radius tube along z from 0 to `height`, `around` facets, `along` rows,
+// closed by two fans so it has no border.
+TriangleMesh closed_cylinder(int around, int along, double height) {
+  TriangleMesh m;
+  for (int j = 0; j <= along; ++j) {
+    for (int i = 0; i < around; ++i) {
+      const double a = 2.0 * M_PI * i / around;
+      m.positions.emplace_back(std::cos(a), std::sin(a), height * j / along);
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * around + i % around); };
+  for (int j = 0; j < along; ++j) {
+    for (int i = 0; i < around; ++i) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  const auto bottom = static_cast<std::uint32_t>(m.positions.size());
+  m.positions.emplace_back(0, 0, 0);
+  m.positions.emplace_back(0, 0, height);
+  for (int i = 0; i < around; ++i) {
+    m.triangles.push_back({bottom, id(i + 1, 0), id(i, 0)});
+    m.triangles.push_back({bottom + 1, id(i, along), id(i + 1, along)});
+  }
+  return m;
+}
+
+// A dab of radius R on a plane. After repainting, the painted region is the
+// smooth curve's polygon exactly, up to rounding: the pieces tile the plane
+// and the boundary runs through the curve's points and along its chords. So
+// the repainted area is within 0.5% of pi R^2 exactly when the curve's polygon
+// is, which is the smoothing's accuracy (Hausdorff distance h to the circle
+// moves the area by at most 2h/R; the issue bounds h by 0.25 d' = R/40, and a
+// curve centred on the tool's edge does far better than that bound). The
+// jagged painting lacks the leaves the tool's edge cuts and is further off.
+TEST(CurveRepaint, DabOnAPlaneBecomesTheSmoothDisc) {
+  const double r = 1.5;
+  const Painted p = paint(test::flat_grid(8, 8.0), {dab(Vec3(4.1, 3.9, 0), r, 1)});
+  ASSERT_EQ(p.curves.size(), 1u);
+  ASSERT_TRUE(p.curves[0].traced.closed);
+  const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+  EXPECT_GT(result.cut_triangles, p.curves[0].points.size() / 2);
+
+  const double disc = M_PI * r * r;
+  const double polygon = polygon_area(p.curves[0].points);
+  const double jagged = painted_area(p.leaves);
+  const double repainted = painted_area(result.mesh);
+  const double jagged_error = std::abs(jagged - disc) / disc;
+  const double repainted_error = std::abs(repainted - disc) / disc;
+  std::printf(
+      "  disc %.6f: jagged %.6f (%.3f%% off), repainted %.6f (%.3f%% off), curve polygon %.6f\n",
+      disc, jagged, 100 * jagged_error, repainted, 100 * repainted_error, polygon);
+  EXPECT_NEAR(repainted, polygon, 1e-9 * polygon);
+  EXPECT_LE(std::abs(repainted - polygon), 0.005 * polygon);
+  EXPECT_LE(repainted_error, 0.005);
+  EXPECT_GT(jagged_error, 2.0 * repainted_error);
+
+  expect_boundaries_follow(result.mesh, p.curves, 1e-9);
+  expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+  const test::EdgeCensus c = test::census(result.mesh.mesh);
+  EXPECT_EQ(c.non_manifold, 0u);
+  EXPECT_EQ(c.misoriented, 0u);
+  EXPECT_NEAR(c.boundary_length, 32.0, 1e-9);  // the grid's border, untouched
+}
+
+// A closed mesh stays closed: every cut point on an edge splits both of its
+// triangles, so no edge is left with a T-junction.
+TEST(CurveRepaint, SphereDabKeepsTheMeshClosedAndConforming) {
+  const TriangleMesh sphere = test::sphere(3);
+  const Painted p = paint(sphere, {dab(test::on_surface(sphere, Vec3(0.3, 0.2, 1.0)), 0.45, 2)});
+  ASSERT_EQ(p.curves.size(), 1u);
+  const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+  EXPECT_GT(result.cut_triangles, 20u);
+  expect_closed(p.leaves.mesh);
+  expect_closed(result.mesh.mesh);
+  expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+  // Off a plane the curve's segments are chords: the boundary's cut points lie
+  // on the surface, within the curve's own surface tolerance of the chords.
+  expect_boundaries_follow(result.mesh, p.curves, 2.0 * p.curves[0].max_surface_distance + 1e-12);
+  const double jagged = painted_area(p.leaves), repainted = painted_area(result.mesh);
+  std::printf("  sphere dab: jagged %.6f, repainted %.6f\n", jagged, repainted);
+  EXPECT_GT(repainted, jagged);  // the staircase lies inside the tool's edge
+}
+
+TEST(CurveRepaint, TwoRegionsBecomeTheirCurvesPolygons) {
+  const Painted p = paint(test::flat_grid(8, 8.0),
+                          {dab(Vec3(2.3, 2.6, 0), 1.2, 1), dab(Vec3(5.6, 5.2, 0), 1.0, 3)});
+  ASSERT_EQ(p.curves.size(), 2u);
+  const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+  for (const SmoothBoundary& c : p.curves) {
+    const double polygon = polygon_area(c.points);
+    EXPECT_NEAR(material_area(result.mesh, c.traced.left), polygon, 1e-9 * polygon);
+    EXPECT_GT(std::abs(material_area(p.leaves, c.traced.left) - polygon), 0.01 * polygon);
+  }
+  expect_boundaries_follow(result.mesh, p.curves, 1e-9);
+  expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+  EXPECT_EQ(test::census(result.mesh.mesh).misoriented, 0u);
+}
+
+// Two overlapping dabs of different paints: three open curves (1|0, 2|0 and
+// 2|1) between two junctions, where they must meet exactly.
+TEST(CurveRepaint, JunctionOfThreeMaterials) {
+  const Painted p = paint(test::flat_grid(8, 8.0),
+                          {dab(Vec3(3.4, 4.1, 0), 1.4, 1), dab(Vec3(4.9, 3.8, 0), 1.3, 2)});
+  ASSERT_EQ(p.curves.size(), 3u);
+  const SmoothBoundary *c10 = nullptr, *c20 = nullptr, *c21 = nullptr;
+  for (const SmoothBoundary& c : p.curves) {
+    ASSERT_FALSE(c.traced.closed);
+    if (c.traced.left == 1 && c.traced.right == 0) c10 = &c;
+    if (c.traced.left == 2 && c.traced.right == 0) c20 = &c;
+    if (c.traced.left == 2 && c.traced.right == 1) c21 = &c;
+  }
+  ASSERT_TRUE(c10 && c20 && c21);
+  const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+  // Region 2 has both of its curves on the left; region 1 has 1|0 on its left
+  // and 2|1 on its right. Joined end to end they close up.
+  auto join = [](const SmoothBoundary& a, std::vector<Vec3> b) {
+    EXPECT_NEAR((a.points.back() - b.front()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((b.back() - a.points.front()).norm(), 0.0, 1e-12);
+    std::vector<Vec3> loop = a.points;
+    loop.insert(loop.end(), b.begin() + 1, b.end() - 1);
+    return loop;
+  };
+  const double area2 = polygon_area(join(*c20, c21->points));
+  const double area1 = polygon_area(join(*c10, {c21->points.rbegin(), c21->points.rend()}));
+  EXPECT_GT(area1, 1.0);
+  EXPECT_GT(area2, 1.0);
+  EXPECT_NEAR(material_area(result.mesh, 2), area2, 1e-9 * area2);
+  EXPECT_NEAR(material_area(result.mesh, 1), area1, 1e-9 * area1);
+  expect_boundaries_follow(result.mesh, p.curves, 1e-9);
+  expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+}
+
+// Where a point of the faceted cylinder lies when its facets are unrolled
+// into a strip: arc length round the facets.
+double unrolled(const Vec3& p, int around) {
+  const double step = 2.0 * M_PI / around;
+  double angle = std::atan2(p.y(), p.x());
+  if (angle < 0.0) angle += 2.0 * M_PI;
+  const int k = std::min(static_cast<int>(angle / step), around - 1);
+  const Vec3 corner(std::cos(k * step), std::sin(k * step), p.z());
+  return k * 2.0 * std::sin(step / 2.0) + (p - corner).norm();
+}
+
+// Area of the unrolled strip between a loop round the cylinder and z = 0.
+double area_below(const std::vector<Vec3>& loop, int around) {
+  const double perimeter = around * 2.0 * std::sin(M_PI / around);
+  double area = 0.0;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec3 &a = loop[i], &b = loop[(i + 1) % loop.size()];
+    double ds = unrolled(b, around) - unrolled(a, around);
+    ds -= perimeter * std::round(ds / perimeter);
+    area += 0.5 * (a.z() + b.z()) * ds;
+  }
+  return std::abs(area);
+}
+
+// A band painted round a closed cylinder: two loops. The repainted band is
+// the strip between the two smooth curves, whose area is measured on the
+// unrolled facets (there a segment between neighbouring facets crosses their
+// edge where the unrolled line does, so the measure is exact). On each facet
+// the swept brush paints exactly |z - zc| <= R, so the tool's band is the
+// facets' perimeter times 2R; the smoothing's bound h <= 0.25 d' on each side
+// (d' = R/10) puts the curves' band within 2h / 2R = 2.5% of it.
+TEST(CurveRepaint, BandAroundACylinder) {
+  const int around = 48;
+  const double r = 0.4, zc = 2.0;
+  const TriangleMesh cylinder = closed_cylinder(around, 16, 4.0);
+  Stroke band{0, {}};
+  for (int k = 0; k <= 400; ++k) {
+    const double a = 2.0 * M_PI * k / 400.0 + 0.01;
+    band.samples.push_back(
+        sample_at(test::on_surface(cylinder, Vec3(std::cos(a), std::sin(a), zc)), r, 1));
+  }
+  const Painted p = paint(cylinder, {band});
+  ASSERT_EQ(p.curves.size(), 2u);
+  const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+  expect_closed(result.mesh.mesh);
+  expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+  double tolerance = 0.0;
+  for (const SmoothBoundary& c : p.curves) {
+    tolerance = std::max(tolerance, 2.0 * c.max_surface_distance);
+  }
+  expect_boundaries_follow(result.mesh, p.curves, tolerance + 1e-12);
+
+  const double between =
+      std::abs(area_below(p.curves[0].points, around) - area_below(p.curves[1].points, around));
+  const double tool = around * 2.0 * std::sin(M_PI / around) * 2.0 * r;
+  const double jagged = painted_area(p.leaves), repainted = painted_area(result.mesh);
+  std::printf(
+      "  band: tool %.6f, between the curves %.6f, jagged %.6f (%.3f%% off), "
+      "repainted %.6f (%.3f%% off)\n",
+      tool, between, jagged, 100 * std::abs(jagged - tool) / tool, repainted,
+      100 * std::abs(repainted - tool) / tool);
+  EXPECT_NEAR(repainted, between, 1e-9 * between);
+  EXPECT_LE(std::abs(repainted - tool), 0.025 * tool);
+  EXPECT_GT(std::abs(jagged - tool), 2.0 * std::abs(repainted - tool));
+}
+
+// Smoothing both sides of a strip one leaf wide can put two curves on one
+// line: 2|0 on one side of the strip, 1|0 on the other. The strip has no
+// width left, so its material drops out and 2 meets 1 along the line.
+TEST(CurveRepaint, CoincidingCurvesSqueezeOutTheStripBetweenThem) {
+  LeafMesh leaves;
+  leaves.mesh = test::flat_grid(8, 8.0);
+  for (const Tri& t : leaves.mesh.triangles) {
+    const double x =
+        (leaves.mesh.positions[t[0]] + leaves.mesh.positions[t[1]] + leaves.mesh.positions[t[2]])
+            .x() /
+        3.0;
+    leaves.materials.push_back(x < 4.0 ? 1 : x < 5.0 ? 0 : 2);
+    leaves.base_of.push_back(static_cast<std::uint32_t>(leaves.base_of.size()));
+  }
+  std::vector<SmoothBoundary> curves;
+  for (const BoundaryCurve& traced : trace_boundaries(leaves)) {
+    SmoothBoundary c;
+    c.traced = traced;
+    // 2 on the left walks down the strip's middle, 1 on the left walks up it.
+    const bool down = traced.left == 2;
+    for (int k = 0; k <= 16; ++k) c.points.emplace_back(4.5, down ? 8.0 - 0.5 * k : 0.5 * k, 0.0);
+    curves.push_back(c);
+  }
+  ASSERT_EQ(curves.size(), 2u);
+  const RepaintResult result = repaint_to_curves(leaves, curves);
+  EXPECT_NEAR(material_area(result.mesh, 0), 0.0, 1e-12);
+  EXPECT_NEAR(material_area(result.mesh, 1), 36.0, 1e-9);
+  EXPECT_NEAR(material_area(result.mesh, 2), 28.0, 1e-9);
+  const std::vector<BoundaryCurve> after = trace_boundaries(result.mesh);
+  ASSERT_EQ(after.size(), 1u);
+  EXPECT_EQ(after[0].left, 2);
+  EXPECT_EQ(after[0].right, 1);
+  for (const Vec3& v : after[0].points) EXPECT_NEAR(v.x(), 4.5, 1e-12);
+}
+
+TEST(CurveRepaint, NoCurvesLeaveTheMeshAsItWas) {
+  const Painted p = paint(test::flat_grid(4, 4.0), {dab(Vec3(2.1, 1.9, 0), 0.8, 1)});
+  const RepaintResult result = repaint_to_curves(p.leaves, {});
+  EXPECT_EQ(result.cut_triangles, 0u);
+  EXPECT_EQ(result.mesh.mesh.triangles, p.leaves.mesh.triangles);
+  EXPECT_EQ(result.mesh.materials, p.leaves.materials);
+  EXPECT_EQ(result.mesh.mesh.positions.size(), p.leaves.mesh.positions.size());
+}
+
+TEST(CurveRepaint, PointOffTheSurfaceIsRefused) {
+  Painted p = paint(test::flat_grid(8, 8.0), {dab(Vec3(4.1, 3.9, 0), 1.5, 1)});
+  ASSERT_EQ(p.curves.size(), 1u);
+  p.curves[0].points[5].z() += 0.5;
+  try {
+    repaint_to_curves(p.leaves, p.curves);
+    FAIL() << "a point 0.5 above the plane was accepted";
+  } catch (const InvalidInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("point 5"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CurveRepaint, CrossingCurvesAreRefused) {
+  Painted p = paint(test::flat_grid(8, 8.0), {dab(Vec3(4.1, 3.9, 0), 1.5, 1)});
+  ASSERT_EQ(p.curves.size(), 1u);
+  SmoothBoundary shifted = p.curves[0];
+  for (Vec3& q : shifted.points) q.x() += 0.7;
+  p.curves.push_back(shifted);
+  EXPECT_THROW(repaint_to_curves(p.leaves, p.curves), InvalidInputError);
+}
+
+TEST(CurveRepaint, BadOptionsAndArraysAreRefused) {
+  const Painted p = paint(test::flat_grid(4, 4.0), {dab(Vec3(2.1, 1.9, 0), 0.8, 1)});
+  RepaintOptions o;
+  o.snap_fraction = std::nan("");
+  EXPECT_THROW(repaint_to_curves(p.leaves, p.curves, o), InvalidInputError);
+  o = RepaintOptions{};
+  o.surface_fraction = 0.0;
+  EXPECT_THROW(repaint_to_curves(p.leaves, p.curves, o), InvalidInputError);
+  LeafMesh short_materials = p.leaves;
+  short_materials.materials.pop_back();
+  EXPECT_THROW(repaint_to_curves(short_materials, p.curves), InvalidInputError);
+  std::vector<SmoothBoundary> bad = p.curves;
+  bad[0].traced.vertices[0] = 1u << 30;
+  EXPECT_THROW(repaint_to_curves(p.leaves, bad), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace shotpaint

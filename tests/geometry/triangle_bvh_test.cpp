@@ -86,7 +86,9 @@ TEST(TriangleBvh, CapsuleQueryFindsWhatMeetsItExceptWhatLiesInsideTheOldOne) {
       ++meets;
       EXPECT_TRUE(listed) << t;
     }
-    if (listed) EXPECT_TRUE(now.may_meet_triangle(a, b, c)) << t;
+    if (listed) {
+      EXPECT_TRUE(now.may_meet_triangle(a, b, c)) << t;
+    }
     const bool in = before.contains(a) && before.contains(b) && before.contains(c);
     inside += listed && in;
     EXPECT_EQ(std::binary_search(fresh.begin(), fresh.end(), t), listed && !in) << t;

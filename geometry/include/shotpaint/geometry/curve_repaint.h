@@ -15,6 +15,12 @@ struct RepaintOptions {
   // Cut points closer than this (relative to the part's diagonal) to an
   // existing vertex snap to it, so no sliver triangles are made.
   double snap_fraction = 1e-9;
+  // The same relative to the edge or triangle the point lies on; the larger
+  // of the two distances applies. Keeps every piece well above rounding.
+  double edge_snap_fraction = 1e-6;
+  // Curve points farther than this (relative to the diagonal) from the leaf
+  // surface are refused.
+  double surface_fraction = 1e-6;
 };
 
 struct RepaintResult {
@@ -22,9 +28,11 @@ struct RepaintResult {
   std::size_t cut_triangles = 0;  // leaf triangles the curves crossed
 };
 
-// Precondition: `curves` were made from `leaves` (smooth_boundaries). Throws
-// InvalidInputError when a curve cannot be followed across the mesh (it leaves
-// the surface, or crosses itself or another curve other than at shared ends).
+// Precondition: `curves` were made from `leaves` (smooth_boundaries): their
+// points lie on the leaves and their traced vertices are leaf vertices. Pieces
+// no curve bounds keep their material. Throws InvalidInputError when a curve
+// cannot be followed across the mesh (it leaves the surface, or crosses itself
+// or another curve other than at shared ends), or for bad options or arrays.
 RepaintResult repaint_to_curves(const LeafMesh& leaves, const std::vector<SmoothBoundary>& curves,
                                 const RepaintOptions& options = {});
 

@@ -96,17 +96,16 @@ class SubdivisionForest {
   // first child before second.
   template <class F>
   void for_each_leaf(NodeId root, F&& f) const {
-    std::vector<NodeId> stack{root};
-    while (!stack.empty()) {
-      NodeId id = stack.back();
-      stack.pop_back();
-      const ForestNode& n = nodes_[id];
-      if (n.is_leaf()) {
-        f(id);
-      } else {
-        stack.push_back(n.first_child + 1);
-        stack.push_back(n.first_child);
-      }
+    // Walks with parent links instead of a stack, so visiting a million
+    // trees allocates nothing.
+    NodeId id = root;
+    while (true) {
+      while (!nodes_[id].is_leaf()) id = nodes_[id].first_child;
+      f(id);
+      // Climb while this is a second child, then step to the sibling.
+      while (id != root && id == nodes_[nodes_[id].parent].first_child + 1) id = nodes_[id].parent;
+      if (id == root) return;
+      ++id;
     }
   }
 

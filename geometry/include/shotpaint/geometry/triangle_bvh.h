@@ -37,6 +37,8 @@ class TriangleBvh {
   void meeting(const Capsule& region, std::vector<std::uint32_t>& out,
                const Capsule* skip_inside = nullptr) const;
   std::size_t memory_bytes() const;
+  // The mesh it was built over (SurfaceHit::triangle indexes its triangles).
+  const TriangleMesh& mesh() const { return mesh_; }
 
  private:
   struct Node {

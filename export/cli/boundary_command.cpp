@@ -1,0 +1,473 @@
+// `shotpaint boundary`: from a painted model to smooth boundary curves on the
+// part (corner filter, trace, smooth, project), written as JSON and optionally
+// OBJ, STEP and IGES, with the filtered or repainted painting as 3MF.
+#include <unistd.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "commands.h"
+#include "curve_files.h"
+#include "curve_step.h"
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/corner_filter.h"
+#include "shotpaint/geometry/curve_repaint.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/leaf_mesh.h"
+#include "shotpaint/geometry/painted_3mf.h"
+
+namespace shotpaint::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BoundaryArgs {
+  std::string input, output, obj, step, iges, repaint, filtered;
+  // Numbers are taken as text and parsed here: CLI11's own conversion errors
+  // take two lines, and it lets "nan" through anyway.
+  std::string corner_angle = "135", spacing, tolerance;
+  bool spacing_given = false, tolerance_given = false;  // an empty value is still given
+  bool no_corner_filter = false;
+  bool uniform = false;
+};
+
+struct Settings {
+  CornerFilterOptions corner;
+  bool filter_corners = true;
+  BoundaryOptions boundary;
+};
+
+double parse_number(const std::string& option, const std::string& text) {
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, value);
+  if (text.empty() || r.ec != std::errc() || r.ptr != last) {
+    throw InvalidInputError(option + ": \"" + text + "\" is not a number");
+  }
+  return value;
+}
+
+Settings settings_from(const BoundaryArgs& a) {
+  Settings s;
+  s.filter_corners = !a.no_corner_filter;
+  const double angle = parse_number("--corner-angle", a.corner_angle);
+  if (!(angle > 0.0 && angle <= 180.0)) {
+    throw InvalidInputError("--corner-angle must lie in (0, 180] degrees, got " + a.corner_angle);
+  }
+  s.corner.threshold_degrees = angle;
+  if (a.spacing_given) {
+    s.boundary.spacing = parse_number("--spacing", a.spacing);
+    if (!(s.boundary.spacing > 0.0) || !std::isfinite(s.boundary.spacing)) {
+      throw InvalidInputError("--spacing must be a positive length, got " + a.spacing);
+    }
+  }
+  if (a.tolerance_given) {
+    s.boundary.surface_tolerance = parse_number("--tolerance", a.tolerance);
+    if (!(s.boundary.surface_tolerance > 0.0) || !std::isfinite(s.boundary.surface_tolerance)) {
+      throw InvalidInputError("--tolerance must be a positive length, got " + a.tolerance);
+    }
+  }
+  s.boundary.kind = a.uniform ? CatmullRomKind::kUniform : CatmullRomKind::kCentripetal;
+  return s;
+}
+
+// Every output is written under a hidden name beside its target and renamed
+// into place only once all of them have been written: a failure in any one
+// leaves no new file and replaces no existing one.
+class StagedOutputs {
+ public:
+  using Writer = std::function<void(const fs::path&)>;
+
+  // Checks now, before any work, that `target` can be written.
+  void add(const std::string& option, const fs::path& target, Writer write) {
+    if (target.empty()) throw InvalidInputError(option + ": the file name is empty");
+    if (target == "-") {
+      throw InvalidInputError(option +
+                              ": writing to standard output is not supported; name a file");
+    }
+    std::error_code ec;
+    const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    if (!fs::is_directory(folder, ec)) {
+      throw IoError(target.string() + ": folder " + folder.string() + " does not exist");
+    }
+    if (::access(folder.c_str(), W_OK | X_OK) != 0) {
+      throw IoError(target.string() + ": folder " + folder.string() + " is not writable");
+    }
+    if (fs::is_directory(target, ec)) throw IoError(target.string() + ": is a folder");
+    const long name_max = ::pathconf(folder.c_str(), _PC_NAME_MAX);
+    if (name_max > 0 && target.filename().string().size() > static_cast<std::size_t>(name_max)) {
+      throw IoError(target.string() + ": the file name is longer than " + std::to_string(name_max) +
+                    " bytes");
+    }
+    const fs::path canonical = fs::weakly_canonical(fs::absolute(target), ec);
+    for (const Entry& e : entries_) {
+      if (e.canonical == canonical) {
+        throw InvalidInputError(option + " " + target.string() + ": also given to " + e.option);
+      }
+    }
+    // Short, so that a target name near the length limit cannot make it too long.
+    const fs::path staging = folder / (".shotpaint-" + std::to_string(::getpid()) + "-" +
+                                       std::to_string(entries_.size()) + ".partial");
+    entries_.push_back({option, target, canonical, staging, std::move(write), false, false});
+  }
+
+  // Refuses an output that would replace `input`, which is still being read from.
+  void check_not(const fs::path& input) const {
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(fs::absolute(input), ec);
+    for (const Entry& e : entries_) {
+      if (e.canonical == canonical) {
+        throw InvalidInputError(e.option + " " + e.target.string() + ": would overwrite the input");
+      }
+    }
+  }
+
+  void commit() {
+    for (Entry& e : entries_) {
+      try {
+        e.write(e.staging);
+      } catch (const Error& error) {
+        rethrow_naming(error, e);
+      }
+      e.staged = true;
+    }
+    for (Entry& e : entries_) {
+      std::error_code ec;
+      fs::rename(e.staging, e.target, ec);
+      if (ec) throw IoError(e.target.string() + ": cannot write: " + ec.message());
+      e.staged = false;
+      e.placed = true;
+    }
+    entries_.clear();
+  }
+
+  std::vector<std::string> targets() const {
+    std::vector<std::string> out;
+    for (const Entry& e : entries_) out.push_back(e.target.string());
+    return out;
+  }
+
+  // Whatever an interrupted commit left: staged files, and outputs already
+  // renamed into place by this run.
+  ~StagedOutputs() {
+    std::error_code ec;
+    for (const Entry& e : entries_) {
+      if (e.staged) fs::remove(e.staging, ec);
+      if (e.placed) fs::remove(e.target, ec);
+    }
+  }
+
+ private:
+  struct Entry {
+    std::string option;
+    fs::path target, canonical, staging;
+    Writer write;
+    bool staged, placed;
+  };
+
+  // The writers name the file they were given (or their own temporary beside
+  // it, whose name contains it); the user knows the target.
+  [[noreturn]] static void rethrow_naming(const Error& error, const Entry& e) {
+    std::string message = error.what();
+    const std::string from = e.staging.filename().string(), to = e.target.filename().string();
+    for (std::size_t at = message.find(from); at != std::string::npos;
+         at = message.find(from, at + to.size())) {
+      message.replace(at, from.size(), to);
+    }
+    if (dynamic_cast<const InvalidInputError*>(&error)) throw InvalidInputError(message);
+    if (dynamic_cast<const TopologyError*>(&error)) throw TopologyError(message);
+    throw IoError(message);
+  }
+
+  std::vector<Entry> entries_;
+};
+
+// Stage names on stderr when it is a terminal, as `paint` shows its strokes.
+class Progress {
+ public:
+  Progress() : tty_(::isatty(STDERR_FILENO)) {}
+  void stage(const char* what) {
+    if (!tty_) return;
+    std::fprintf(stderr, "\rboundary: %-40s", what);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void done() {
+    if (shown_) std::fprintf(stderr, "\r%-50s\r", "");
+    shown_ = false;
+  }
+  ~Progress() { done(); }
+
+ private:
+  bool tty_;
+  bool shown_ = false;
+};
+
+// The single material covering every leaf, or nullopt when there are several.
+std::optional<Material> only_material(const SubdivisionForest& forest) {
+  std::optional<Material> seen;
+  for (NodeId root = 0; root < forest.base_triangle_count(); ++root) {
+    bool mixed = false;
+    forest.for_each_leaf(root, [&](NodeId leaf) {
+      const Material m = forest.node(leaf).material;
+      if (!seen) seen = m;
+      mixed = mixed || m != *seen;
+    });
+    if (mixed) return std::nullopt;
+  }
+  return seen;
+}
+
+void require_two_materials(const std::string& input, const SubdivisionForest& forest,
+                           const std::string& when) {
+  const std::optional<Material> only = only_material(forest);
+  if (!only) return;
+  if (*only == 0)
+    throw InvalidInputError(input + ": nothing is painted" + when + ": no boundaries to trace");
+  throw InvalidInputError(input + ": material " + std::to_string(int{*only}) +
+                          " covers the whole part" + when + ": no boundaries to trace");
+}
+
+std::array<double, kMaxMaterials> areas_of(const LeafMesh& leaves) {
+  std::array<double, kMaxMaterials> areas{};
+  for (std::size_t t = 0; t < leaves.mesh.triangles.size(); ++t) {
+    const Tri& tri = leaves.mesh.triangles[t];
+    const Vec3& a = leaves.mesh.positions[tri[0]];
+    areas[leaves.materials[t]] +=
+        0.5 * (leaves.mesh.positions[tri[1]] - a).cross(leaves.mesh.positions[tri[2]] - a).norm();
+  }
+  return areas;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+std::string material_name(const MaterialTable& materials, Material m) {
+  if (m >= kMaterialCount) return std::to_string(int{m});
+  return std::to_string(int{m}) + " (" + materials.at(m).name + ")";
+}
+
+std::vector<ExportCurve> export_curves(const std::vector<SmoothBoundary>& smooth) {
+  std::vector<ExportCurve> out;
+  out.reserve(smooth.size());
+  for (const SmoothBoundary& b : smooth) {
+    out.push_back({b.points, b.traced.closed, b.traced.left, b.traced.right, b.max_surface_distance,
+                   b.max_raw_distance});
+  }
+  return out;
+}
+
+// The repainted leaves as a painting of their own: the cut mesh becomes the
+// base mesh, each of its triangles an unsplit tree with its material.
+SubdivisionForest forest_of(const LeafMesh& leaves) {
+  SubdivisionForest forest(leaves.mesh);
+  for (NodeId root = 0; root < leaves.materials.size(); ++root) {
+    forest.set_material(root, leaves.materials[root]);
+  }
+  return forest;
+}
+
+void print_report(const BoundaryArgs& a, const Settings& s, const LoadedPart& part,
+                  const std::optional<CornerFilterResult>& filtered,
+                  const std::vector<SmoothBoundary>& curves, const LeafMesh& leaves,
+                  const std::optional<RepaintResult>& repainted,
+                  const std::vector<std::string>& written) {
+  std::size_t closed = 0;
+  double longest = 0.0, surface = 0.0, raw = 0.0;
+  for (const SmoothBoundary& c : curves) {
+    closed += c.traced.closed;
+    longest = std::max(longest, c.length);
+    surface = std::max(surface, c.max_surface_distance);
+    raw = std::max(raw, c.max_raw_distance);
+  }
+  std::ostream& out = std::cout;
+  out << "Boundaries of " << a.input << ": " << curves.size() << " curve(s), " << closed
+      << " closed, " << curves.size() - closed << " open\n";
+  if (part.resampled_trees > 0) {
+    out << "  note: " << part.resampled_trees
+        << " triangles carried painting from another program and were resampled\n";
+  }
+  if (filtered) {
+    out << "  corner filter (corners sharper than " << number(s.corner.threshold_degrees)
+        << " deg): " << filtered->reverted << " painted triangles reverted, " << filtered->filled
+        << " unpainted triangles filled, " << filtered->passes << " passes\n";
+  } else {
+    out << "  corner filter: off\n";
+  }
+  out << "  smoothing: " << (a.uniform ? "uniform" : "centripetal")
+      << " Catmull-Rom, key points every "
+      << (!a.spacing_given ? "~" + number(s.boundary.auto_spacing_edges) + " traced edges"
+                           : number(s.boundary.spacing))
+      << "\n";
+  constexpr std::size_t kListed = 20;
+  for (std::size_t i = 0; i < curves.size() && i < kListed; ++i) {
+    const SmoothBoundary& c = curves[i];
+    out << "  curve " << i << ": materials " << material_name(part.materials, c.traced.left)
+        << " | " << material_name(part.materials, c.traced.right) << ", "
+        << (c.traced.closed ? "closed" : "open") << ", " << c.points.size() << " points, length "
+        << number(c.length) << ", off the surface " << number(c.max_surface_distance)
+        << ", off the traced boundary " << number(c.max_raw_distance) << "\n";
+  }
+  if (curves.size() > kListed) out << "  ... and " << curves.size() - kListed << " more\n";
+  out << "  largest: length " << number(longest) << ", off the surface " << number(surface)
+      << ", off the traced boundary " << number(raw) << "\n";
+  if (repainted) {
+    const auto before = areas_of(leaves);
+    const auto after = areas_of(repainted->mesh);
+    out << "  repainted to the curves: " << repainted->cut_triangles << " triangles cut, "
+        << repainted->mesh.mesh.triangles.size() << " triangles in all\n";
+    for (Material m = 1; m < kMaxMaterials; ++m) {
+      if (before[m] == 0.0 && after[m] == 0.0) continue;
+      out << "    material " << material_name(part.materials, m) << ": area " << number(before[m])
+          << " painted, " << number(after[m]) << " repainted\n";
+    }
+  }
+  out << "  wrote";
+  for (std::size_t i = 0; i < written.size(); ++i) out << (i ? ", " : " ") << written[i];
+  out << "\n";
+}
+
+void run_boundary(const BoundaryArgs& a) {
+  const Settings s = settings_from(a);
+
+  // Where everything goes is settled before any work, so a typo in the last
+  // path costs nothing. The writers are bound to results filled in below.
+  std::vector<ExportCurve> curves;
+  std::optional<SubdivisionForest> repainted_forest;
+  LoadedPart part;
+  StagedOutputs outputs;
+  outputs.add("-o", a.output, [&](const fs::path& p) { write_curves_json(p, curves); });
+  if (!a.obj.empty()) {
+    outputs.add("--obj", a.obj, [&](const fs::path& p) { write_curves_obj(p, curves); });
+  }
+  if (!a.step.empty()) {
+    outputs.add("--step", a.step,
+                [&](const fs::path& p) { write_curves_cad(p, curves, {CurveCadFormat::kStep}); });
+  }
+  if (!a.iges.empty()) {
+    outputs.add("--iges", a.iges,
+                [&](const fs::path& p) { write_curves_cad(p, curves, {CurveCadFormat::kIges}); });
+  }
+  if (!a.filtered.empty()) {
+    outputs.add("--filtered", a.filtered, [&](const fs::path& p) {
+      write_painted_3mf(p, part.mesh->forest(), part.materials);
+    });
+  }
+  if (!a.repaint.empty()) {
+    outputs.add("--repaint", a.repaint, [&](const fs::path& p) {
+      write_painted_3mf(p, *repainted_forest, part.materials);
+    });
+  }
+  outputs.check_not(a.input);
+
+  Progress progress;
+  progress.stage("reading");
+  part = load_part(a.input, BrushOptions{});
+  require_two_materials(a.input, part.mesh->forest(), "");
+
+  std::optional<CornerFilterResult> filtered;
+  if (s.filter_corners) {
+    progress.stage("filtering sharp corners");
+    CornerFilterResult result;
+    part.mesh->edit_as_step(
+        [&](SubdivisionForest& forest) { result = filter_sharp_corners(forest, s.corner); });
+    filtered = result;
+    require_two_materials(a.input, part.mesh->forest(), " after the corner filter");
+  }
+
+  progress.stage("tracing and smoothing");
+  const LeafMesh leaves = extract_leaf_mesh(part.mesh->forest());
+  std::vector<SmoothBoundary> smooth;
+  try {
+    smooth = smooth_boundaries(leaves, part.mesh->surface(), s.boundary);
+  } catch (const TopologyError& e) {
+    throw TopologyError(a.input + ": " + e.what());
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(a.input + ": " + e.what());
+  }
+  if (smooth.empty()) {
+    throw InvalidInputError(a.input +
+                            ": every connected piece of the part has one material: "
+                            "no boundaries to trace");
+  }
+  curves = export_curves(smooth);
+
+  std::optional<RepaintResult> repainted;
+  if (!a.repaint.empty()) {
+    progress.stage("repainting to the curves");
+    try {
+      repainted = repaint_to_curves(leaves, smooth);
+      repainted_forest.emplace(forest_of(repainted->mesh));
+    } catch (const TopologyError& e) {
+      throw TopologyError(a.input + ": repainting: " + e.what());
+    } catch (const InvalidInputError& e) {
+      throw InvalidInputError(a.input + ": repainting: " + e.what());
+    }
+  }
+
+  progress.stage("writing");
+  const std::vector<std::string> written = outputs.targets();
+  outputs.commit();
+  progress.done();
+  print_report(a, s, part, filtered, smooth, leaves, repainted, written);
+}
+
+}  // namespace
+
+void add_boundary_command(CLI::App& app) {
+  auto args = std::make_shared<BoundaryArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "boundary",
+      "Trace the painted regions' boundaries as smooth curves on the part and export them");
+  cmd->add_option("input", args->input, "Painted model (.3mf), as written by 'shotpaint paint'")
+      ->required();
+  cmd->add_option("-o,--output", args->output,
+                  "Curves as JSON: points, closed, materials [left, right], length, distances")
+      ->required();
+  cmd->add_option("--obj", args->obj, "Also write the curves as OBJ polylines");
+  cmd->add_option("--step", args->step, "Also write the curves as STEP B-spline curves");
+  cmd->add_option("--iges", args->iges, "Also write the curves as IGES B-spline curves");
+  cmd->add_option(
+         "--corner-angle", args->corner_angle,
+         "Corner filter: painted corners sharper than this many degrees are removed, (0, 180]")
+      ->type_name("DEGREES")
+      ->capture_default_str();
+  cmd->add_flag("--no-corner-filter", args->no_corner_filter, "Trace the painting as it is");
+  CLI::Option* spacing =
+      cmd->add_option(
+             "--spacing", args->spacing,
+             "Key-point spacing along the curves, in model units (default: about 4 traced edges)")
+          ->type_name("LENGTH");
+  cmd->add_flag("--uniform", args->uniform,
+                "Uniform Catmull-Rom (the paper's) instead of centripetal");
+  CLI::Option* tolerance =
+      cmd->add_option(
+             "--tolerance", args->tolerance,
+             "Largest distance of the curves from the surface (default: 1e-6 of the part's size)")
+          ->type_name("LENGTH");
+  cmd->add_option("--repaint", args->repaint,
+                  "Also write the painting cut along the smooth curves (.3mf)");
+  cmd->add_option("--filtered", args->filtered,
+                  "Also write the painting after the corner filter (.3mf)");
+  cmd->callback([args, spacing, tolerance] {
+    args->spacing_given = spacing->count() > 0;
+    args->tolerance_given = tolerance->count() > 0;
+    run_boundary(*args);
+  });
+}
+
+}  // namespace shotpaint::cli
