@@ -5,6 +5,9 @@ namespace shotpaint {
 LeafMesh extract_leaf_mesh(const SubdivisionForest& forest) {
   LeafMesh out;
   std::vector<std::uint32_t> compact(forest.vertex_capacity(), kNone);
+  // Reserved up front: growing these by doubling would copy them and fault
+  // in their pages twice over, which on a million leaves costs more than the walk.
+  out.mesh.positions.reserve(forest.live_vertex_count());
   out.mesh.triangles.reserve(forest.leaf_count());
   out.materials.reserve(forest.leaf_count());
   out.base_of.reserve(forest.leaf_count());
