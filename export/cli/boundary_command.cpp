@@ -38,6 +38,7 @@ struct BoundaryArgs {
   bool spacing_given = false, tolerance_given = false;  // an empty value is still given
   bool no_corner_filter = false;
   bool uniform = false;
+  std::string painted_side = "higher";
 };
 
 struct Settings {
@@ -79,6 +80,16 @@ Settings settings_from(const BoundaryArgs& a) {
     }
   }
   s.boundary.kind = a.uniform ? CatmullRomKind::kUniform : CatmullRomKind::kCentripetal;
+  if (a.painted_side == "higher") {
+    s.boundary.painted_side = PaintedSide::kLeft;
+  } else if (a.painted_side == "lower") {
+    s.boundary.painted_side = PaintedSide::kRight;
+  } else if (a.painted_side == "staircase") {
+    s.boundary.painted_side = PaintedSide::kUnknown;
+  } else {
+    throw InvalidInputError("--painted-side must be higher, lower or staircase, got \"" +
+                            a.painted_side + "\"");
+  }
   return s;
 }
 
@@ -459,6 +470,12 @@ void add_boundary_command(CLI::App& app) {
              "--tolerance", args->tolerance,
              "Largest distance of the curves from the surface (default: 1e-6 of the part's size)")
           ->type_name("LENGTH");
+  cmd->add_option("--painted-side", args->painted_side,
+                  "Which material of each pair the brush painted over the other: higher "
+                  "(the usual case, a region painted onto the part), lower (erasing), or "
+                  "staircase (unknown: follow the traced boundary)")
+      ->type_name("higher|lower|staircase")
+      ->capture_default_str();
   cmd->add_option("--repaint", args->repaint,
                   "Also write the painting cut along the smooth curves (.3mf)");
   cmd->add_option("--filtered", args->filtered,

@@ -139,6 +139,24 @@ class BoundaryCliTest(unittest.TestCase):
         self.assertIn("1 curve(s), 1 closed, 0 open", stdout)
         self.assertIn(self.curves, stdout)
 
+    def test_painted_side_moves_the_curve(self):
+        # The dab painted material 1 (the higher one) over 0: "higher" puts the
+        # curve out where the tool's edge ran, "lower" pulls it the other way,
+        # and "staircase" follows the traced boundary itself.
+        painted = self.dab()
+        mean_radius = {}
+        raw = {}
+        for side in ("higher", "lower", "staircase"):
+            curves, _ = self.boundary(painted, "--painted-side", side)
+            self.assertEqual(len(curves), 1)
+            points = curves[0]["points"]
+            mean_radius[side] = sum(math.dist(p[:2], DAB_CENTRE) for p in points) / len(points)
+            raw[side] = curves[0]["max_raw_distance"]
+        self.assertLess(mean_radius["lower"], mean_radius["staircase"])
+        self.assertLess(mean_radius["staircase"], mean_radius["higher"])
+        self.assertLess(abs(mean_radius["higher"] - DAB_RADIUS), abs(mean_radius["staircase"] - DAB_RADIUS))
+        self.assertLess(raw["staircase"], raw["higher"])
+
     def test_two_dabs_of_different_materials_give_two_loops(self):
         painted = self.paint([{"stroke": 0, "t": 0, "p": [10, 10, 10], "r": 3, "m": 1},
                               {"stroke": 1, "t": 1, "p": [30, 30, 10], "r": 2, "m": 2}])
@@ -303,7 +321,8 @@ class BoundaryCliTest(unittest.TestCase):
         cases = [("--spacing", "0"), ("--spacing", "-1"), ("--spacing", "nan"), ("--spacing", "inf"),
                  ("--spacing", "abc"), ("--tolerance", "0"), ("--tolerance", "-1e-3"),
                  ("--spacing", ""), ("--tolerance", "NaN"), ("--tolerance", ""), ("--corner-angle", "0"), ("--corner-angle", "-10"),
-                 ("--corner-angle", "180.5"), ("--corner-angle", "nan"), ("--corner-angle", "")]
+                 ("--corner-angle", "180.5"), ("--corner-angle", "nan"), ("--corner-angle", ""),
+                 ("--painted-side", "sideways")]
         for option, value in cases:
             with self.subTest(option=option, value=value):
                 self.expect_failure(["boundary", painted, "-o", self.curves, "--step",

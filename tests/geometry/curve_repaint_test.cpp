@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "paint_test_meshes.h"

@@ -4,6 +4,7 @@
 // painted area stops being a staircase). The result is a new, finer mesh.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "shotpaint/geometry/boundary_curves.h"
@@ -13,10 +14,11 @@ namespace shotpaint {
 
 struct RepaintOptions {
   // Cut points closer than this (relative to the part's diagonal) to an
-  // existing vertex snap to it, so no sliver triangles are made.
+  // existing vertex, edge or cut point snap to it, so pieces never shrink to
+  // rounding noise.
   double snap_fraction = 1e-9;
   // The same relative to the edge or triangle the point lies on; the larger
-  // of the two distances applies. Keeps every piece well above rounding.
+  // of the two distances applies.
   double edge_snap_fraction = 1e-6;
   // Curve points farther than this (relative to the diagonal) from the leaf
   // surface are refused.
@@ -29,8 +31,11 @@ struct RepaintResult {
 };
 
 // Precondition: `curves` were made from `leaves` (smooth_boundaries): their
-// points lie on the leaves and their traced vertices are leaf vertices. Pieces
-// no curve bounds keep their material. Throws InvalidInputError when a curve
+// points lie on the leaves and their traced vertices are leaf vertices. The
+// result is conforming (closed if the input was) and pieces no curve bounds
+// keep their material; where two curves run on one line with a material
+// between them, that strip of no width drops out. Work stays near the curves
+// besides one pass over the mesh. Throws InvalidInputError when a curve
 // cannot be followed across the mesh (it leaves the surface, or crosses itself
 // or another curve other than at shared ends), or for bad options or arrays.
 RepaintResult repaint_to_curves(const LeafMesh& leaves, const std::vector<SmoothBoundary>& curves,
