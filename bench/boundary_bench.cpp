@@ -14,6 +14,8 @@
 #include "shotpaint/geometry/boundary_curves.h"
 #include "shotpaint/geometry/boundary_trace.h"
 #include "shotpaint/geometry/corner_filter.h"
+#include "shotpaint/geometry/curve_repaint.h"
+#include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
 #include "shotpaint/geometry/painted_mesh.h"
 
@@ -152,11 +154,29 @@ void BM_BoundaryPipeline(benchmark::State& state) {
   state.counters["cpu_smooth_ms"] = smooth_us / n / 1e3;
 }
 
+// Repainting to the smooth curves: state.range(0) curves (the first ones)
+// cut into the 1.1M-leaf mesh; the output copy of the mesh is included.
+void BM_RepaintToCurves(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<SmoothBoundary> curves = smooth_boundaries(s.leaves, s.painted.surface());
+  curves.resize(std::min(curves.size(), std::size_t(state.range(0))));
+  std::size_t cut = 0;
+  try {
+    for (auto _ : state) cut = repaint_to_curves(s.leaves, curves).cut_triangles;
+  } catch (const Error& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.counters["curves"] = double(curves.size());
+  state.counters["cut_triangles"] = double(cut);
+}
+
 BENCHMARK(BM_ExtractLeafMesh)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TraceBoundaries)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FilterSharpCorners)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SmoothBoundaries)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BoundaryPipeline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RepaintToCurves)->ArgName("curves")->Arg(1)->Arg(50)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace shotpaint::bench
