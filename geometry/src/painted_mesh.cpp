@@ -272,12 +272,19 @@ SampleResult PaintedMesh::paint_stroke(const Stroke& stroke) {
     }
   } catch (...) {
     // A bad sample aborts the whole stroke: take back what it already did.
-    if (end_stroke()) undo();
+    abandon_step();
     throw;
   }
   end_stroke();
   total.merges += settle();
   return total;
+}
+
+void PaintedMesh::abandon_step() {
+  if (!end_stroke()) return;
+  undo();
+  history_.drop_redo();
+  resettle_.clear();  // the families it lists belong to the abandoned step
 }
 
 bool PaintedMesh::undo() {

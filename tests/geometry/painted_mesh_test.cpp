@@ -5,6 +5,7 @@
 #include <random>
 
 #include "paint_test_meshes.h"
+#include "shotpaint/geometry/corner_filter.h"
 #include "shotpaint/geometry/errors.h"
 
 namespace shotpaint {
@@ -84,6 +85,7 @@ TEST(PaintedMesh, RejectsBadSamplesWithoutChangingAnything) {
   EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, 0.5, 1), sample_at(p, -0.5, 1)}}), InvalidInputError);
   EXPECT_TRUE(mesh.forest() == before);
   EXPECT_EQ(mesh.history().undo_count(), 0u);
+  EXPECT_EQ(mesh.history().redo_count(), 0u);  // nor can a failed stroke be redone
 }
 
 TEST(PaintedMesh, RejectsBadOptions) {
@@ -168,6 +170,33 @@ TEST(PaintedMesh, LaterSamplesFinishAFinishedStrokesMergesAFewAtATime) {
   reference.settle();
   EXPECT_EQ(spread.forest().leaf_count(), reference.forest().leaf_count());
   EXPECT_EQ(spread.material_areas(), reference.material_areas());
+}
+
+TEST(PaintedMesh, AnEditRunAsAStepIsUndoneAsOne) {
+  // The corner filter through edit_as_step: one undo step, exactly undone.
+  PaintedMesh mesh(test::flat_grid(8, 8.0));
+  mesh.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  const SubdivisionForest painted = mesh.forest();
+  CornerFilterResult r;
+  const bool changed = mesh.edit_as_step([&](SubdivisionForest& f) { r = filter_sharp_corners(f); });
+  ASSERT_TRUE(changed);
+  ASSERT_GT(r.reverted + r.filled, 0u);
+  EXPECT_EQ(mesh.history().undo_count(), 2u);
+  const SubdivisionForest filtered = mesh.forest();
+  ASSERT_TRUE(mesh.undo());
+  EXPECT_TRUE(mesh.forest() == painted);
+  ASSERT_TRUE(mesh.redo());
+  EXPECT_TRUE(mesh.forest() == filtered);
+  // An edit that throws leaves nothing behind.
+  EXPECT_THROW(mesh.edit_as_step([](SubdivisionForest& f) {
+    f.set_material(0, 3);
+    throw InvalidInputError("stop");
+  }),
+               InvalidInputError);
+  EXPECT_TRUE(mesh.forest() == filtered);
+  EXPECT_EQ(mesh.history().undo_count(), 2u);
+  EXPECT_FALSE(mesh.redo());  // the failed edit does not come back
+  EXPECT_TRUE(mesh.forest() == filtered);
 }
 
 }  // namespace

@@ -29,6 +29,9 @@ class PaintHistory {
   EditLog* newest_step() { return cursor_ > 0 ? &steps_[cursor_ - 1] : nullptr; }
 
   bool undo(SubdivisionForest& forest);
+  // Forgets the steps that redo would replay (for a step that was undone
+  // because it failed half-way and must not come back).
+  void drop_redo() { steps_.erase(steps_.begin() + static_cast<long>(cursor_), steps_.end()); }
   bool redo(SubdivisionForest& forest);
   std::size_t undo_count() const { return cursor_; }
   std::size_t redo_count() const { return steps_.size() - cursor_; }

@@ -83,7 +83,7 @@ class PaintedMesh {
     try {
       edit(forest_);
     } catch (...) {
-      if (end_stroke()) undo();
+      abandon_step();
       throw;
     }
     const bool kept = end_stroke();
@@ -108,6 +108,9 @@ class PaintedMesh {
   Vec3 surface_normal(const SurfaceHit& hit) const;
   void validate(const StrokeSample& sample) const;
   void queue_merge_candidates();
+  // Closes the open stroke and takes back everything it did, for good (it
+  // does not become redoable).
+  void abandon_step();
   bool enqueue(NodeId id);
   void clear_pending();
   std::size_t merge_outside(const std::optional<Capsule>& keep);
