@@ -589,6 +589,77 @@ ProjectedCurve project_along_surface(const TriangleBvh& bvh, const std::vector<V
   return out;
 }
 
+// Which curves cross themselves or another curve: two segments that are not
+// neighbours on one curve, or that belong to different curves and share no
+// end (curves meet at junctions), come closer than `eps`. The curves lie on
+// the surface, so a crossing shows up as a distance of zero to rounding.
+std::vector<bool> crossing_curves(const std::vector<std::vector<Vec3>>& curves,
+                                  const std::vector<bool>& closed, double eps) {
+  // Points closer than eps to the previous one (the projection can add one
+  // where a sample lies on an edge) would make their neighbours look like
+  // touching segments.
+  TriangleMesh segments;
+  struct Segment {
+    std::uint32_t curve, index, count;
+  };
+  std::vector<Segment> owner;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    std::vector<Vec3> p;
+    for (const Vec3& x : curves[c]) {
+      if (p.empty() || (x - p.back()).norm() >= eps) p.push_back(x);
+    }
+    while (closed[c] && p.size() > 1 && (p.front() - p.back()).norm() < eps) p.pop_back();
+    if (p.size() < 2) continue;
+    const auto first = static_cast<std::uint32_t>(segments.positions.size());
+    const auto n = static_cast<std::uint32_t>(p.size());
+    const std::uint32_t count = closed[c] && n > 2 ? n : n - 1;
+    segments.positions.insert(segments.positions.end(), p.begin(), p.end());
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t next = first + (i + 1) % n;
+      segments.triangles.push_back({first + i, next, next});
+      owner.push_back({static_cast<std::uint32_t>(c), i, count});
+    }
+  }
+  std::vector<bool> crossing(curves.size(), false);
+  if (segments.triangles.empty()) return crossing;
+  const TriangleBvh bvh(segments);
+  std::vector<std::uint32_t> near;
+  for (std::uint32_t i = 0; i < segments.triangles.size(); ++i) {
+    const Vec3& a = segments.positions[segments.triangles[i][0]];
+    const Vec3& b = segments.positions[segments.triangles[i][1]];
+    Box3 box;
+    box.extend(a.cwiseMin(b) - Vec3::Constant(eps));
+    box.extend(a.cwiseMax(b) + Vec3::Constant(eps));
+    near.clear();
+    bvh.overlapping(box, near);
+    for (const std::uint32_t j : near) {
+      if (j <= i) continue;  // each pair once
+      const Segment &si = owner[i], &sj = owner[j];
+      const Vec3& x = segments.positions[segments.triangles[j][0]];
+      const Vec3& y = segments.positions[segments.triangles[j][1]];
+      Vec3 a2 = a, b2 = b, x2 = x, y2 = y;
+      if (si.curve == sj.curve) {
+        const std::uint32_t gap = sj.index - si.index;
+        if (gap <= 1 || gap == si.count - 1) continue;  // neighbours, the closing one too
+      } else {
+        // Two curves meeting at a junction share that end: test the segments
+        // without their last hundredth there, so only a real crossing counts.
+        auto pull = [&](Vec3& end, const Vec3& other, const Vec3& p, const Vec3& q) {
+          if ((end - p).norm() < eps || (end - q).norm() < eps) end += 0.01 * (other - end);
+        };
+        pull(a2, b, x, y);
+        pull(b2, a, x, y);
+        pull(x2, y, a, b);
+        pull(y2, x, a, b);
+      }
+      if (segment_segment_distance_squared(a2, b2, x2, y2) < eps * eps) {
+        crossing[si.curve] = crossing[sj.curve] = true;
+      }
+    }
+  }
+  return crossing;
+}
+
 // Traced staircase -> smooth curve (not yet on the surface).
 std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
                             const CurveNeighbourhood& around, const BoundaryOptions& options) {
@@ -644,12 +715,47 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
   const CurveNeighbourhood around(leaves, traced_curves);
   std::vector<SmoothBoundary> out;
   out.reserve(traced_curves.size());
-  for (BoundaryCurve& traced : traced_curves) {
+  const double crossing_eps = 1e-9 * bounding_box(leaves.mesh).diagonal();
+  BoundaryOptions on_staircase = options;
+  on_staircase.painted_side = PaintedSide::kUnknown;
+  const std::size_t count = traced_curves.size();
+  std::vector<ProjectedCurve> projected(count);
+  std::vector<bool> closed(count);
+  for (std::size_t c = 0; c < count; ++c) {
+    const BoundaryCurve& traced = traced_curves[c];
+    closed[c] = traced.closed;
+    projected[c] = project_along_surface(surface, fit_curve(traced, leaves, around, options),
+                                         traced.closed, tolerance);
+  }
+  // Moving a tight bend out to where the tool's edge ran, or smoothing across
+  // a neck narrower than the key spacing, can fold a curve over itself or
+  // over a neighbouring region's curve. Such curves follow the staircase
+  // instead: smoothed along it where that is clean, else the traced edges
+  // themselves, which never cross.
+  std::vector<bool> fallen(count, false);
+  for (int stage = 0; stage < 2; ++stage) {
+    std::vector<std::vector<Vec3>> points(count);
+    for (std::size_t c = 0; c < count; ++c) points[c] = projected[c].points;
+    const std::vector<bool> crossing = crossing_curves(points, closed, crossing_eps);
+    bool any = false;
+    for (std::size_t c = 0; c < count; ++c) {
+      if (!crossing[c]) continue;
+      any = true;
+      fallen[c] = true;
+      const BoundaryCurve& traced = traced_curves[c];
+      const bool smooth = stage == 0 && options.painted_side != PaintedSide::kUnknown;
+      projected[c] = project_along_surface(
+          surface, smooth ? fit_curve(traced, leaves, around, on_staircase) : traced.points,
+          traced.closed, tolerance);
+    }
+    if (!any) break;
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    BoundaryCurve& traced = traced_curves[c];
     SmoothBoundary b;
-    b.points = fit_curve(traced, leaves, around, options);
-    ProjectedCurve projected = project_along_surface(surface, b.points, traced.closed, tolerance);
-    b.points = std::move(projected.points);
-    b.max_surface_distance = projected.max_surface_distance;
+    b.on_staircase = fallen[c];
+    b.points = std::move(projected[c].points);
+    b.max_surface_distance = projected[c].max_surface_distance;
     b.length = polyline_length(b.points, traced.closed);
     const TriangleMesh raw = segments_as_triangles(traced.points, traced.closed);
     const TriangleBvh raw_bvh(raw);

@@ -8,10 +8,13 @@
 #include <iostream>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 
 #include "paint_test_meshes.h"
+#include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/mesh_io.h"
 #include "shotpaint/geometry/painted_mesh.h"
 #include "shotpaint/geometry/surface_projection.h"
 
@@ -394,6 +397,73 @@ TEST(BoundaryCurves, OpenCurvesKeepTheirEnds) {
   }
   EXPECT_EQ(borders, 2u);    // the dab cut by the border: one chain, two ends
   EXPECT_EQ(junctions, 6u);  // 3|0, 2|0 and 3|2 chains meet at two junctions
+}
+
+// Two segments of one curve that are not neighbours and come closer than eps
+// (brute force, for checking the pipeline's own test).
+bool self_crossing(const SmoothBoundary& c, double eps) {
+  const std::vector<Vec3>& p = c.points;
+  const std::size_t n = p.size();
+  const std::size_t segments = c.traced.closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    for (std::size_t j = i + 2; j < segments; ++j) {
+      if (c.traced.closed && i == 0 && j == segments - 1) continue;
+      const Vec3 &a = p[i], &b = p[(i + 1) % n], &x = p[j], &y = p[(j + 1) % n];
+      if ((a - y).norm() < eps || (b - x).norm() < eps || (b - y).norm() < eps ||
+          (a - x).norm() < eps) {
+        continue;  // near-duplicate points, not a crossing
+      }
+      if (segment_segment_distance_squared(a, b, x, y) < eps * eps) return true;
+    }
+  }
+  return false;
+}
+
+// Random dabs of mixed sizes on the real bunny, some touching.
+std::vector<std::pair<LeafMesh, std::vector<SmoothBoundary>>> random_bunny_paintings() {
+  const TriangleMesh bunny = read_mesh(SHOTPAINT_MESH_DIR "/stanford-bunny.obj");
+  std::vector<std::pair<LeafMesh, std::vector<SmoothBoundary>>> out;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    PaintedMesh mesh(bunny);
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<std::size_t> vertex(0, bunny.positions.size() - 1);
+    std::uniform_real_distribution<double> radius(0.005, 0.03);
+    for (int k = 0; k < 30; ++k) {
+      StrokeSample s = sample_at(mesh.surface().closest_point(bunny.positions[vertex(rng)]).point,
+                                 radius(rng) * mesh.diagonal(), Material(1 + k % 3));
+      mesh.paint_stroke(Stroke{k, {s}});
+    }
+    LeafMesh leaves = extract_leaf_mesh(mesh.forest());
+    std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, mesh.surface());
+    out.emplace_back(std::move(leaves), std::move(curves));
+  }
+  return out;
+}
+
+// A curve that would cross itself (a tight bend moved out by painted_side, a
+// neck narrower than the key spacing) follows the staircase instead.
+TEST(BoundaryCurves, CurvesOnRandomPaintingsOfTheBunnyNeverCrossThemselves) {
+  std::size_t curves = 0, fallbacks = 0;
+  for (const auto& [leaves, result] : random_bunny_paintings()) {
+    ASSERT_GT(result.size(), 10u);
+    const double eps = 1e-9 * bounding_box(leaves.mesh).diagonal();
+    for (const SmoothBoundary& c : result) {
+      EXPECT_FALSE(self_crossing(c, eps));
+      fallbacks += c.on_staircase;
+    }
+    curves += result.size();
+  }
+  std::cout << "  " << curves << " curves, " << fallbacks << " followed the staircase\n";
+}
+
+// Known failure, kept visible: on the first of these paintings repaint_to_curves
+// refuses the curves ("the curves give the piece at (-0.066568, 0.035538,
+// -0.007012) two materials"); no crossing of two segments is found there, so
+// the curve fallback does not catch it. Enable once that is fixed.
+TEST(BoundaryCurves, DISABLED_RepaintingToCurvesOfRandomPaintingsSucceeds) {
+  for (const auto& [leaves, result] : random_bunny_paintings()) {
+    EXPECT_NO_THROW(repaint_to_curves(leaves, result));
+  }
 }
 
 TEST(BoundaryCurves, RejectsBadOptions) {

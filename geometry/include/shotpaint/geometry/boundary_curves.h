@@ -46,6 +46,11 @@ struct SmoothBoundary {
   double length = 0.0;       // closing segment included when closed
   double max_surface_distance = 0.0;
   double max_raw_distance = 0.0;  // largest distance of `points` from the traced polyline
+  // The smooth curve crossed itself (a tight bend moved out by painted_side,
+  // or a neck narrower than the key spacing), so this one follows the
+  // staircase instead: smoothed along it where that is clean, else the traced
+  // edges themselves.
+  bool on_staircase = false;
 };
 
 // Throws InvalidInputError for a spacing, factor or tolerance that is
