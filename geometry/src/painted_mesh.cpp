@@ -104,10 +104,15 @@ void PaintedMesh::begin_stroke() {
   resettle_.clear();
 }
 
-bool PaintedMesh::enqueue(NodeId id) {
+bool PaintedMesh::mark_queued(NodeId id) {
   if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
   if (queued_[id]) return false;
   queued_[id] = 1;
+  return true;
+}
+
+bool PaintedMesh::enqueue(NodeId id) {
+  if (!mark_queued(id)) return false;
   merge_candidates_.push_back(id);
   return true;
 }
@@ -161,9 +166,7 @@ std::size_t PaintedMesh::merge_outside(const std::optional<Capsule>& keep) {
   merge_candidates_.clear();
   for (NodeId id : rest) enqueue(id);
   for (NodeId id : deferred) {
-    if (id >= queued_.size()) queued_.resize(forest_.node_capacity() + 1024, 0);
-    if (queued_[id]) continue;
-    queued_[id] = 1;
+    if (!mark_queued(id)) continue;
     // The brush moves from keep->end; the family's bounding sphere can leave
     // the next region only after the brush has gone the rest of the way.
     const auto c = forest_.corners(id);

@@ -125,7 +125,9 @@ bool box_inside(const Box3& b, const Capsule& c) {
 
 }  // namespace
 
-void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) const {
+template <class NodeTest, class TriangleTest>
+void TriangleBvh::collect(const NodeTest& keep_node, const TriangleTest& keep_triangle,
+                          std::vector<std::uint32_t>& out) const {
   if (nodes_.empty()) return;
   std::uint32_t stack[128];
   int top = 0;
@@ -133,12 +135,13 @@ void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) 
   while (top > 0) {
     const std::uint32_t index = stack[--top];
     const Node& node = nodes_[index];
-    if (!boxes_overlap(node.box, box)) continue;
+    if (!keep_node(node.box)) continue;
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-        Box3 tri_box;
-        for (std::uint32_t v : mesh_.triangles[order_[i]]) tri_box.extend(mesh_.positions[v]);
-        if (boxes_overlap(tri_box, box)) out.push_back(order_[i]);
+        const Tri& t = mesh_.triangles[order_[i]];
+        if (keep_triangle(mesh_.positions[t[0]], mesh_.positions[t[1]], mesh_.positions[t[2]])) {
+          out.push_back(order_[i]);
+        }
       }
       continue;
     }
@@ -147,39 +150,37 @@ void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) 
   }
 }
 
+void TriangleBvh::overlapping(const Box3& box, std::vector<std::uint32_t>& out) const {
+  collect([&](const Box3& node) { return boxes_overlap(node, box); },
+          [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+            Box3 tri_box;
+            tri_box.extend(a);
+            tri_box.extend(b);
+            tri_box.extend(c);
+            return boxes_overlap(tri_box, box);
+          },
+          out);
+}
+
 void TriangleBvh::meeting(const Capsule& region, std::vector<std::uint32_t>& out,
                           const Capsule* skip_inside) const {
-  if (nodes_.empty()) return;
   // Boxes are pruned against the capsule's bounding sphere (cheap and
   // conservative for the short segments a stroke sample sweeps), triangles
   // with the capsule's own conservative test.
   const Vec3 centre = 0.5 * (region.start + region.end);
   const double reach = region.radius + 0.5 * (region.end - region.start).norm();
-  std::uint32_t stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const std::uint32_t index = stack[--top];
-    const Node& node = nodes_[index];
-    const Vec3 nearest = centre.cwiseMax(node.box.min).cwiseMin(node.box.max);
-    if ((nearest - centre).squaredNorm() > reach * reach) continue;
-    if (skip_inside && box_inside(node.box, *skip_inside)) continue;
-    if (node.count > 0) {
-      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-        const Tri& t = mesh_.triangles[order_[i]];
-        const Vec3 &a = mesh_.positions[t[0]], &b = mesh_.positions[t[1]], &c = mesh_.positions[t[2]];
-        if (!region.may_meet_triangle(a, b, c)) continue;
-        if (skip_inside && skip_inside->contains(a) && skip_inside->contains(b) &&
-            skip_inside->contains(c)) {
-          continue;
-        }
-        out.push_back(order_[i]);
-      }
-      continue;
-    }
-    stack[top++] = node.first;
-    stack[top++] = index + 1;
-  }
+  collect(
+      [&](const Box3& node) {
+        const Vec3 nearest = centre.cwiseMax(node.min).cwiseMin(node.max);
+        if ((nearest - centre).squaredNorm() > reach * reach) return false;
+        return !(skip_inside && box_inside(node, *skip_inside));
+      },
+      [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+        if (!region.may_meet_triangle(a, b, c)) return false;
+        return !(skip_inside && skip_inside->contains(a) && skip_inside->contains(b) &&
+                 skip_inside->contains(c));
+      },
+      out);
 }
 
 std::size_t TriangleBvh::memory_bytes() const {

@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "expect_error.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
 
@@ -105,15 +106,7 @@ std::vector<Vec3> random_keys(std::size_t n, unsigned seed) {
   return keys;
 }
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& mentions) {
-  try {
-    f();
-    ADD_FAILURE() << "no InvalidInputError (expected one mentioning '" << mentions << "')";
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find(mentions), std::string::npos) << e.what();
-  }
-}
+using test::expect_invalid;
 
 TEST(CatmullRom, PassesThroughEveryKeyAndIsContinuous) {
   const std::vector<Vec3> keys = random_keys(9, 3);

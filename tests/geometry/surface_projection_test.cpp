@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "expect_error.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
 #include "test_meshes.h"
@@ -97,15 +98,7 @@ void expect_on_surface(const TriangleBvh& bvh, const ProjectedCurve& curve, bool
   EXPECT_LE(curve.max_surface_distance, tolerance);
 }
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& mentions) {
-  try {
-    f();
-    ADD_FAILURE() << "no InvalidInputError (expected one mentioning '" << mentions << "')";
-  } catch (const InvalidInputError& e) {
-    EXPECT_NE(std::string(e.what()).find(mentions), std::string::npos) << e.what();
-  }
-}
+using test::expect_invalid;
 
 TEST(SurfaceProjection, PointsOffASphereLandOnTheirClosestSurfacePoint) {
   const TriangleMesh mesh = icosphere(3, 1.0);

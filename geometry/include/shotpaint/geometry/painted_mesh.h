@@ -111,6 +111,8 @@ class PaintedMesh {
   // Closes the open stroke and takes back everything it did, for good (it
   // does not become redoable).
   void abandon_step();
+  // Flags a node as waiting (in merge_candidates_ or a bucket); false if it already was.
+  bool mark_queued(NodeId id);
   bool enqueue(NodeId id);
   void clear_pending();
   std::size_t merge_outside(const std::optional<Capsule>& keep);

@@ -46,6 +46,11 @@ class TriangleBvh {
     std::uint32_t first;  // leaf: first index into order_; inner: right child (left is next)
     std::uint32_t count;  // leaf: triangle count; inner: 0
   };
+  // Appends the triangles that pass keep_triangle(a, b, c) under nodes whose
+  // boxes pass keep_node(box): the one traversal behind both box queries.
+  template <class NodeTest, class TriangleTest>
+  void collect(const NodeTest& keep_node, const TriangleTest& keep_triangle,
+               std::vector<std::uint32_t>& out) const;
   std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids);
   const TriangleMesh& mesh_;
   std::vector<Node> nodes_;
