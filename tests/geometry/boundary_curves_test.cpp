@@ -239,30 +239,6 @@ TEST(BoundaryCurves, DabOnASphereFollowsTheIntersectionCircle) {
   report("dab on a sphere, 8 directions", worst, best_raw);
 }
 
-// Open cylinder of radius 1 around the z axis, outward facing: `around`
-// columns, rows dz apart that climb `twist` rows per turn (0: flat rings).
-TriangleMesh cylinder(int around, int rows, int twist, double dz) {
-  TriangleMesh m;
-  for (int j = 0; j <= rows + twist; ++j) {
-    for (int i = 0; i < around; ++i) {
-      const double a = 2.0 * kPi * i / around;
-      m.positions.emplace_back(std::cos(a), std::sin(a),
-                               -0.5 * rows * dz + dz * (j + double(twist) * i / around));
-    }
-  }
-  // Column `around` is column 0 of the row `twist` higher.
-  auto id = [&](int i, int j) {
-    return static_cast<std::uint32_t>((j + (i / around) * twist) * around + (i % around));
-  };
-  for (int j = 0; j < rows; ++j) {
-    for (int i = 0; i < around; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return m;
-}
-
 // A stroke once around the cylinder at height z0, tool centres on the
 // surface: the painted band is |z - z0| < radius, bounded by two circles.
 std::vector<SmoothBoundary> band_around(const TriangleMesh& mesh, double z0, double radius,
@@ -287,7 +263,7 @@ Vec2 unrolled(const Vec3& p, const Vec3& origin) {
 
 TEST(BoundaryCurves, BandAroundACylinderFollowsBothCircles) {
   // Rows climbing 8 rows per turn, so the band's edges cross rows of leaves.
-  const TriangleMesh mesh = cylinder(200, 40, 8, 0.05);
+  const TriangleMesh mesh = test::helical_cylinder(200, 40, 8, 0.05);
   const TriangleBvh independent(mesh);
   const double radius = 0.2, d_prime = 0.1 * radius;
   double worst = 0.0, best_raw = std::numeric_limits<double>::infinity();
@@ -315,7 +291,7 @@ TEST(BoundaryCurves, BandAroundACylinderFollowsBothCircles) {
 // half the likely row (kReachCap in boundary_curves.cpp) of it: measured
 // 0.29 d' at z0 = 0.0031, the worst of five heights.
 TEST(BoundaryCurves, BandAlongARowOfLeavesIsOffByLessThanARow) {
-  const TriangleMesh mesh = cylinder(200, 40, 0, 0.05);
+  const TriangleMesh mesh = test::helical_cylinder(200, 40, 0, 0.05);
   const double radius = 0.2, d_prime = 0.1 * radius, z0 = 0.0031;
   double diagonal = 0.0;
   const auto curves = band_around(mesh, z0, radius, diagonal);

@@ -138,33 +138,6 @@ void expect_closed(const TriangleMesh& m) {
   EXPECT_EQ(c.misoriented, 0u);
 }
 
-// Unit-radius tube along z from 0 to `height`, `around` facets, `along` rows,
-// closed by two fans so it has no border.
-TriangleMesh closed_cylinder(int around, int along, double height) {
-  TriangleMesh m;
-  for (int j = 0; j <= along; ++j) {
-    for (int i = 0; i < around; ++i) {
-      const double a = 2.0 * M_PI * i / around;
-      m.positions.emplace_back(std::cos(a), std::sin(a), height * j / along);
-    }
-  }
-  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * around + i % around); };
-  for (int j = 0; j < along; ++j) {
-    for (int i = 0; i < around; ++i) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  const auto bottom = static_cast<std::uint32_t>(m.positions.size());
-  m.positions.emplace_back(0, 0, 0);
-  m.positions.emplace_back(0, 0, height);
-  for (int i = 0; i < around; ++i) {
-    m.triangles.push_back({bottom, id(i + 1, 0), id(i, 0)});
-    m.triangles.push_back({bottom + 1, id(i, along), id(i + 1, along)});
-  }
-  return m;
-}
-
 // A dab of radius R on a plane. After repainting, the painted region is the
 // smooth curve's polygon exactly, up to rounding: the pieces tile the plane
 // and the boundary runs through the curve's points and along its chords. So
@@ -282,7 +255,8 @@ double unrolled(const Vec3& p, int around) {
   return k * 2.0 * std::sin(step / 2.0) + (p - corner).norm();
 }
 
-// Area of the unrolled strip between a loop round the cylinder and z = 0.
+// Area of the unrolled strip between a loop round the cylinder and the plane
+// z = -1, below every band here.
 double area_below(const std::vector<Vec3>& loop, int around) {
   const double perimeter = around * 2.0 * std::sin(M_PI / around);
   double area = 0.0;
@@ -290,51 +264,80 @@ double area_below(const std::vector<Vec3>& loop, int around) {
     const Vec3 &a = loop[i], &b = loop[(i + 1) % loop.size()];
     double ds = unrolled(b, around) - unrolled(a, around);
     ds -= perimeter * std::round(ds / perimeter);
-    area += 0.5 * (a.z() + b.z()) * ds;
+    area += (0.5 * (a.z() + b.z()) + 1.0) * ds;
   }
   return std::abs(area);
 }
 
-// A band painted round a closed cylinder: two loops. The repainted band is
-// the strip between the two smooth curves, whose area is measured on the
-// unrolled facets (there a segment between neighbouring facets crosses their
-// edge where the unrolled line does, so the measure is exact). On each facet
-// the swept brush paints exactly |z - zc| <= R, so the tool's band is the
-// facets' perimeter times 2R; the smoothing's bound h <= 0.25 d' on each side
-// (d' = R/10) puts the curves' band within 2h / 2R = 2.5% of it.
-TEST(CurveRepaint, BandAroundACylinder) {
-  const int around = 48;
-  const double r = 0.4, zc = 2.0;
-  const TriangleMesh cylinder = closed_cylinder(around, 16, 4.0);
+// A band painted once round a cylinder: two loops. The repainted band is the
+// strip between the two smooth curves, whose area is measured on the unrolled
+// facets (there a segment between neighbouring facets crosses their edge
+// where the unrolled line does, so the measure is exact). On each facet the
+// swept brush paints exactly |z - z0| <= R, so the tool's band is the facets'
+// perimeter times 2R. Returns the repainted band's error relative to that.
+struct BandAreas {
+  double repainted_error = 0.0, jagged_error = 0.0;
+};
+BandAreas band_areas(const TriangleMesh& cylinder, int around, double z0, double r) {
   Stroke band{0, {}};
-  for (int k = 0; k <= 400; ++k) {
-    const double a = 2.0 * M_PI * k / 400.0 + 0.01;
-    band.samples.push_back(
-        sample_at(test::on_surface(cylinder, Vec3(std::cos(a), std::sin(a), zc)), r, 1));
+  for (int k = 0; k <= 180; ++k) {  // 2 degrees apart: chords sag 1.5e-4, far below d'
+    const double a = 2.0 * M_PI * k / 180.0;
+    band.samples.push_back(sample_at(Vec3(std::cos(a), std::sin(a), z0), r, 1));
   }
   const Painted p = paint(cylinder, {band});
-  ASSERT_EQ(p.curves.size(), 2u);
+  EXPECT_EQ(p.curves.size(), 2u);
+  if (p.curves.size() != 2) return {};
   const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
-  expect_closed(result.mesh.mesh);
   expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
+  const test::EdgeCensus before = test::census(p.leaves.mesh), after = test::census(result.mesh.mesh);
+  EXPECT_EQ(after.non_manifold, 0u);
+  EXPECT_EQ(after.misoriented, 0u);
+  EXPECT_NEAR(after.boundary_length, before.boundary_length, 1e-9);  // the open ends, untouched
   double tolerance = 0.0;
   for (const SmoothBoundary& c : p.curves) {
     tolerance = std::max(tolerance, 2.0 * c.max_surface_distance);
   }
-  expect_boundaries_follow(result.mesh, p.curves, tolerance + 1e-12);
+  // Cut points this close to an edge snap onto it (base edges here are < 0.1).
+  expect_boundaries_follow(result.mesh, p.curves,
+                           tolerance + RepaintOptions{}.edge_snap_fraction * 0.1);
 
   const double between =
       std::abs(area_below(p.curves[0].points, around) - area_below(p.curves[1].points, around));
   const double tool = around * 2.0 * std::sin(M_PI / around) * 2.0 * r;
   const double jagged = painted_area(p.leaves), repainted = painted_area(result.mesh);
-  std::printf(
-      "  band: tool %.6f, between the curves %.6f, jagged %.6f (%.3f%% off), "
-      "repainted %.6f (%.3f%% off)\n",
-      tool, between, jagged, 100 * std::abs(jagged - tool) / tool, repainted,
-      100 * std::abs(repainted - tool) / tool);
   EXPECT_NEAR(repainted, between, 1e-9 * between);
-  EXPECT_LE(std::abs(repainted - tool), 0.025 * tool);
-  EXPECT_GT(std::abs(jagged - tool), 2.0 * std::abs(repainted - tool));
+  const BandAreas out{std::abs(repainted - tool) / tool, std::abs(jagged - tool) / tool};
+  std::printf("  band at z0 = %.4f: tool %.6f, jagged %.6f (%.3f%% off), repainted %.6f (%.3f%% off)\n",
+              z0, tool, jagged, 100 * out.jagged_error, repainted, 100 * out.repainted_error);
+  return out;
+}
+
+// The case: rows that climb round the cylinder, so the band's edges
+// cross rows of leaves, as on any mesh not built along the stroke. Target:
+// the repainted band within 0.5% of the tool's, and far closer than the
+// jagged painting.
+TEST(CurveRepaint, BandAroundACylinderIsTheToolsBand) {
+  const int around = 200;
+  const TriangleMesh cylinder = test::helical_cylinder(around, 40, 8, 0.05);
+  for (double z0 : {0.0137, 0.0031}) {
+    const BandAreas a = band_areas(cylinder, around, z0, 0.2);
+    EXPECT_LE(a.repainted_error, 0.005) << z0;
+    EXPECT_GT(a.jagged_error, 2.0 * a.repainted_error) << z0;
+  }
+}
+
+// The limit (see BoundaryCurves.BandAlongARowOfLeavesIsOffByLessThanARow):
+// with flat rings the band's edges run along a row of leaves and the
+// staircase cannot say where in the row the tool's edge was. The curve may be
+// up to about 0.3 d' off on each side, which could move the area by up to
+// 2 * 0.3 d' / 2R = 3% with d' = R/10. The offsets mostly cancel along the
+// loop: measured 0.2%, asserted 1%, and much closer than the jagged painting.
+TEST(CurveRepaint, BandAlongARowOfLeavesStaysWithinARowsWorth) {
+  const int around = 200;
+  const TriangleMesh cylinder = test::helical_cylinder(around, 40, 0, 0.05);
+  const BandAreas a = band_areas(cylinder, around, 0.0031, 0.2);
+  EXPECT_LE(a.repainted_error, 0.01);
+  EXPECT_GT(a.jagged_error, 2.0 * a.repainted_error);
 }
 
 // Smoothing both sides of a strip one leaf wide can put two curves on one

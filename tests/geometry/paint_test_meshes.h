@@ -32,6 +32,30 @@ inline TriangleMesh flat_grid(int n, double size) {
   return m;
 }
 
+// Open cylinder of radius 1 around the z axis, outward facing: `around`
+// columns, rows dz apart that climb `twist` rows per turn (0: flat rings).
+inline TriangleMesh helical_cylinder(int around, int rows, int twist, double dz) {
+  TriangleMesh m;
+  for (int j = 0; j <= rows + twist; ++j) {
+    for (int i = 0; i < around; ++i) {
+      const double a = 2.0 * M_PI * i / around;
+      m.positions.emplace_back(std::cos(a), std::sin(a),
+                               -0.5 * rows * dz + dz * (j + double(twist) * i / around));
+    }
+  }
+  // Column `around` is column 0 of the row `twist` higher.
+  auto id = [&](int i, int j) {
+    return static_cast<std::uint32_t>((j + (i / around) * twist) * around + (i % around));
+  };
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < around; ++i) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
 // One triangle with edges of roughly `edge` in the z = 0 plane, facing +z.
 inline TriangleMesh single_triangle(double edge) {
   TriangleMesh m;
