@@ -505,6 +505,15 @@ bool shared_edge(const Tri& x, const Tri& y, std::uint32_t& p, std::uint32_t& q)
   return found == 2;
 }
 
+// Whether x lies in the triangle, to rounding. A point on a vertex or edge
+// lies in every triangle there, of which the BVH names just one.
+bool lies_in(const TriangleMesh& mesh, std::uint32_t triangle, const Vec3& x) {
+  const Tri& t = mesh.triangles[triangle];
+  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+  const double size = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return closest_point_on_triangle(x, a, b, c).distance_squared <= 1e-24 * size;
+}
+
 double plane_distance(const TriangleMesh& mesh, std::uint32_t triangle, const Vec3& x) {
   const Tri& t = mesh.triangles[triangle];
   const Vec3 n = unit_normal(mesh, t);
@@ -544,7 +553,12 @@ ProjectedCurve project_along_surface(const TriangleBvh& bvh, const std::vector<V
       const Pending s = stack.back();
       stack.pop_back();
       std::uint32_t p = 0, q = 0;
-      if (s.a.triangle == s.b.triangle) {
+      if (s.a.triangle == s.b.triangle || lies_in(mesh, s.b.triangle, s.a.point) ||
+          lies_in(mesh, s.a.triangle, s.b.point)) {
+        // One triangle holds both ends, so the chord too. (Without the second
+        // test, a segment from a vertex into a fan triangle not beside the one
+        // the vertex was found in is halved towards the vertex until the
+        // depth limit, leaving points a few 1e-9 apart.)
         emit(s.b);
       } else if (shared_edge(mesh.triangles[s.a.triangle], mesh.triangles[s.b.triangle], p, q)) {
         const Vec3& ep = mesh.positions[p];
@@ -680,7 +694,10 @@ std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
   const double total = integral.length();
   if (total <= 0.0) return {guide.front()};
   const auto rounded = static_cast<std::size_t>(std::llround(total / smoothing.spacing));
-  const std::size_t intervals = std::max<std::size_t>(traced.closed ? 3 : 1, rounded);
+  // A loop, or an open curve that leaves a junction and comes back to it,
+  // needs three keys to enclose anything.
+  const bool loop = traced.closed || traced.points.front() == traced.points.back();
+  const std::size_t intervals = std::max<std::size_t>(loop ? 3 : 1, rounded);
   std::vector<Vec3> keys =
       averaged_key_points(integral, guide.front(), guide.back(), traced.closed, intervals);
   std::vector<double> vertex_key(n);

@@ -423,23 +423,111 @@ TEST(BoundaryCurves, CurvesOnRandomPaintingsOfTheBunnyNeverCrossThemselves) {
   for (const auto& [leaves, result] : random_bunny_paintings()) {
     ASSERT_GT(result.size(), 10u);
     const double eps = 1e-9 * bounding_box(leaves.mesh).diagonal();
+    double closest = std::numeric_limits<double>::infinity();
     for (const SmoothBoundary& c : result) {
       EXPECT_FALSE(self_crossing(c, eps));
       fallbacks += c.on_staircase;
+      for (std::size_t i = 1; i < c.points.size(); ++i) {
+        closest = std::min(closest, (c.points[i] - c.points[i - 1]).norm());
+      }
     }
+    // Measured 68 to 444 (x 1e-9 of the diagonal); halving towards a junction
+    // vertex once left points 0.5 to 2 apart, too close for the repaint.
+    const double unit = 1e-9 * bounding_box(leaves.mesh).diagonal();
+    std::cout << "  closest consecutive points " << closest / unit << " x 1e-9 of the diagonal\n";
+    EXPECT_GT(closest, 10.0 * unit);
     curves += result.size();
   }
   std::cout << "  " << curves << " curves, " << fallbacks << " followed the staircase\n";
 }
 
-// Known failure, kept visible: on the first of these paintings repaint_to_curves
-// refuses the curves ("the curves give the piece at (-0.066568, 0.035538,
-// -0.007012) two materials"); no crossing of two segments is found there, so
-// the curve fallback does not catch it. Enable once that is fixed.
-TEST(BoundaryCurves, DISABLED_RepaintingToCurvesOfRandomPaintingsSucceeds) {
+// Each random painting repaints cleanly to its curves. This failed on the
+// first painting ("the curves give the piece ... two materials") while the
+// projection could leave points a few 1e-9 apart next to a junction vertex.
+TEST(BoundaryCurves, RepaintingToCurvesOfRandomPaintingsSucceeds) {
   for (const auto& [leaves, result] : random_bunny_paintings()) {
     EXPECT_NO_THROW(repaint_to_curves(leaves, result));
   }
+}
+
+// Whether two different curves come closer than eps anywhere but at an end
+// they share (a junction).
+bool curves_cross(const SmoothBoundary& c, const SmoothBoundary& d, double eps) {
+  auto ends_meet = [&](const Vec3& a, const Vec3& b, const SmoothBoundary& other) {
+    for (const Vec3* e : {&other.points.front(), &other.points.back()}) {
+      if (other.traced.closed) break;
+      if ((a - *e).norm() < eps || (b - *e).norm() < eps) return true;
+    }
+    return false;
+  };
+  const std::size_t nc = c.points.size(), nd = d.points.size();
+  for (std::size_t i = 0; i + (c.traced.closed ? 0 : 1) < nc; ++i) {
+    const Vec3 &a = c.points[i], &b = c.points[(i + 1) % nc];
+    for (std::size_t j = 0; j + (d.traced.closed ? 0 : 1) < nd; ++j) {
+      const Vec3 &x = d.points[j], &y = d.points[(j + 1) % nd];
+      if (ends_meet(a, b, d) && ends_meet(x, y, c)) continue;
+      if (segment_segment_distance_squared(a, b, x, y) < eps * eps) return true;
+    }
+  }
+  return false;
+}
+
+// Two touching dabs of materials 1 and 2 give three curves between two
+// junctions. A key spacing far longer than the curves makes each of them a
+// single span from junction to junction, all on about the same chord: they
+// would cross. So they follow the staircase instead, and still repaint.
+TEST(BoundaryCurves, CurvesThatWouldCrossFollowTheStaircase) {
+  PaintedMesh painted(test::flat_grid(40, 4.0));
+  const double r = 0.5, d_prime = 0.1 * r;
+  painted.paint_stroke(Stroke{0, {sample_at(Vec3(1.5 + 0.02, 2.013, 0), r, 1)}});
+  painted.paint_stroke(Stroke{1, {sample_at(Vec3(2.5 - 0.02, 1.987, 0), r, 2)}});
+  const LeafMesh leaves = extract_leaf_mesh(painted.forest());
+  BoundaryOptions coarse;
+  coarse.spacing = 10.0;
+  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.surface(), coarse);
+  ASSERT_EQ(curves.size(), 3u);
+  const double eps = 1e-9 * painted.diagonal();
+  for (const SmoothBoundary& c : curves) {
+    EXPECT_FALSE(c.traced.closed);
+    EXPECT_TRUE(c.on_staircase) << int(c.traced.left) << "|" << int(c.traced.right);
+    EXPECT_LE(c.max_raw_distance, d_prime);  // along the staircase, not across it
+    EXPECT_FALSE(self_crossing(c, eps));
+  }
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    for (std::size_t j = i + 1; j < curves.size(); ++j) {
+      EXPECT_FALSE(curves_cross(curves[i], curves[j], eps)) << i << " " << j;
+    }
+  }
+  EXPECT_NO_THROW(repaint_to_curves(leaves, curves));
+
+  // With the default spacing the same curves are smooth and need no fallback.
+  for (const SmoothBoundary& c : smooth_boundaries(leaves, painted.surface())) {
+    EXPECT_FALSE(c.on_staircase);
+  }
+}
+
+// Two dabs of one material that just touch make a region pinched at a vertex:
+// two curves, each leaving that vertex and coming back to it. However long
+// the spacing, each keeps enough keys to enclose its lobe (it once collapsed
+// to the single junction point).
+TEST(BoundaryCurves, CurveLeavingAJunctionAndComingBackKeepsItsLoop) {
+  PaintedMesh painted(test::flat_grid(40, 4.0));
+  const double r = 0.5;
+  painted.paint_stroke(Stroke{0, {sample_at(Vec3(1.5 + 0.0025, 2.013, 0), r, 1)}});
+  painted.paint_stroke(Stroke{1, {sample_at(Vec3(2.5 - 0.0025, 1.987, 0), r, 1)}});
+  const LeafMesh leaves = extract_leaf_mesh(painted.forest());
+  BoundaryOptions coarse;
+  coarse.spacing = 10.0;
+  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.surface(), coarse);
+  ASSERT_EQ(curves.size(), 2u);
+  for (const SmoothBoundary& c : curves) {
+    ASSERT_FALSE(c.traced.closed);
+    EXPECT_EQ(c.traced.points.front(), c.traced.points.back());
+    EXPECT_GT(c.points.size(), 8u);
+    EXPECT_GT(c.length, 2.0 * r);  // three keys round a lobe of radius r
+    EXPECT_LE(c.max_raw_distance, r);
+  }
+  EXPECT_NO_THROW(repaint_to_curves(leaves, curves));
 }
 
 TEST(BoundaryCurves, RejectsBadOptions) {
