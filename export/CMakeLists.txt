@@ -1,4 +1,6 @@
+add_subdirectory(occt)
 add_subdirectory(curves)
+add_subdirectory(brep)
 # File output and the `shotpaint` command line. (B-rep export with OpenCASCADE
 # arrives with the multi-shot molding work; it will live here in its own
 # translation units.)
@@ -9,6 +11,7 @@ add_executable(shotpaint
   cli/info_command.cpp
   cli/paint_command.cpp
   cli/boundary_command.cpp
+  cli/trim_command.cpp
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves

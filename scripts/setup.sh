@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Shotpaint needs, only those missing.
 #   scripts/setup.sh build   what building and running the main job needs
-#   scripts/setup.sh test    that, plus what the tests drive (PrusaSlicer)
+#   scripts/setup.sh test    that, plus what the tests drive (PrusaSlicer, OCCT sample parts)
 set -euo pipefail
 
 profile="${1:-build}"
@@ -13,7 +13,9 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
           libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev)
 if [ "$profile" = test ]; then
-  packages+=(prusa-slicer)
+  # PrusaSlicer opens our 3MF; occt-misc ships the real STEP/IGES/BRep parts
+  # the CAD tests read (/usr/share/opencascade/data).
+  packages+=(prusa-slicer occt-misc)
 elif [ "$profile" != build ]; then
   echo "usage: scripts/setup.sh [build|test]" >&2
   exit 2

@@ -47,18 +47,6 @@ struct Settings {
   BoundaryOptions boundary;
 };
 
-double parse_number(const std::string& option, const std::string& text) {
-  double value = 0.0;
-  const char* first = text.data();
-  const char* last = first + text.size();
-  if (first != last && *first == '+') ++first;
-  const auto r = std::from_chars(first, last, value);
-  if (text.empty() || r.ec != std::errc() || r.ptr != last) {
-    throw InvalidInputError(option + ": \"" + text + "\" is not a number");
-  }
-  return value;
-}
-
 Settings settings_from(const BoundaryArgs& a) {
   Settings s;
   s.filter_corners = !a.no_corner_filter;
@@ -259,12 +247,6 @@ std::array<double, kMaxMaterials> areas_of(const LeafMesh& leaves) {
         0.5 * (leaves.mesh.positions[tri[1]] - a).cross(leaves.mesh.positions[tri[2]] - a).norm();
   }
   return areas;
-}
-
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", value);
-  return text;
 }
 
 std::string material_name(const MaterialTable& materials, Material m) {

@@ -1,5 +1,7 @@
 #include "cli_support.h"
 
+#include <charconv>
+#include <cstdio>
 #include <unistd.h>
 
 #include <algorithm>
@@ -116,6 +118,24 @@ void print_summary(std::ostream& out, const nlohmann::json& r) {
         << m["triangles"].get<std::size_t>() << " triangles\n";
     out.unsetf(std::ios::floatfield);
   }
+}
+
+double parse_number(const std::string& option, const std::string& text) {
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto r = std::from_chars(first, last, value);
+  if (text.empty() || r.ec != std::errc() || r.ptr != last) {
+    throw InvalidInputError(option + ": \"" + text + "\" is not a number");
+  }
+  return value;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
 }
 
 }  // namespace shotpaint::cli

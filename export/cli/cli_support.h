@@ -41,4 +41,10 @@ SessionStats paint_session(PaintedMesh& mesh, const std::vector<Stroke>& strokes
 nlohmann::json describe(const PaintedMesh& mesh, const MaterialTable& materials);
 void print_summary(std::ostream& out, const nlohmann::json& report);
 
+// An option's value as a number; throws InvalidInputError naming the option.
+double parse_number(const std::string& option, const std::string& text);
+
+// A number for summaries: 4 significant digits.
+std::string number(double value);
+
 }  // namespace shotpaint::cli

@@ -17,4 +17,4 @@ add_library(shotpaint_occt_curves curve_step.cpp)
 target_include_directories(shotpaint_occt_curves SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(shotpaint_occt_curves
   PUBLIC shotpaint_curve_files
-  PRIVATE TKernel TKMath TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEPBase TKSTEP TKIGES)
+  PRIVATE shotpaint_occt_support TKernel TKMath TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKXSBase TKSTEPBase TKSTEP TKIGES)

@@ -12,9 +12,6 @@
 #include <Geom_BSplineCurve.hxx>
 #include <IGESControl_Writer.hxx>
 #include <IGESData_IGESEntity.hxx>
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
-#include <Message_PrinterOStream.hxx>
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
 #include <StepRepr_RepresentationItem.hxx>
@@ -28,37 +25,12 @@
 #include <XSControl_TransferWriter.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include "occt_console.h"
 #include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
 
 namespace shotpaint {
 namespace {
-
-// OCCT's translators report progress and statistics through the process-wide
-// messenger, whose console printer writes to std::cout, where the command line
-// prints its JSON. Console printers are muted while we write; other printers
-// (FreeCAD's report view) keep everything. Like the translators' own global
-// settings, this is not safe against concurrent writes.
-class MutedConsole {
- public:
-  MutedConsole() {
-    for (Message_SequenceOfPrinters::Iterator it(Message::DefaultMessenger()->Printers()); it.More();
-         it.Next()) {
-      if (it.Value()->IsKind(STANDARD_TYPE(Message_PrinterOStream))) {
-        saved_.emplace_back(it.Value(), it.Value()->GetTraceLevel());
-        it.Value()->SetTraceLevel(Message_Fail);
-      }
-    }
-  }
-  ~MutedConsole() {
-    for (auto& [printer, level] : saved_) printer->SetTraceLevel(level);
-  }
-  MutedConsole(const MutedConsole&) = delete;
-  MutedConsole& operator=(const MutedConsole&) = delete;
-
- private:
-  std::vector<std::pair<Handle(Message_Printer), Message_Gravity>> saved_;
-};
 
 std::string curve_label(std::size_t index, const ExportCurve& curve) {
   return "curve " + std::to_string(index) + " (materials " + std::to_string(int{curve.left}) +
@@ -189,7 +161,7 @@ void write_curves_cad(const std::filesystem::path& path, const std::vector<Expor
   for (const auto& edge : edges) builder.Add(compound, edge);
 
   write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    const MutedConsole muted;
+    const occt::MutedConsole muted;
     try {
       if (options.format == CurveCadFormat::kStep) {
         write_step(path, temporary, compound, edges, curves);

@@ -456,153 +456,6 @@ bool fit_keys(std::vector<Vec3>& keys, const std::vector<Crossing>& crossings, b
   return true;
 }
 
-// Putting the fitted curve on the surface. Every sample moves to its closest
-// point, and a segment between points on two triangles that share an edge
-// gets one more point, on that edge where the chord passes closest: the two
-// halves then lie in a triangle each, so the polyline is on the surface
-// exactly (to rounding), with one point per edge crossed. Segments between
-// triangles that share no edge are halved (the midpoint projected) until they
-// do; only one still not resolved after kMaxHalvings is measured by
-// sampling. This replaces sampling every segment at tolerance/2 spacing
-// (project_onto_surface), which took 0.8 s for the 50 curves of the
-// 1.1M-triangle benchmark.
-constexpr std::size_t kMaxHalvings = 20;
-
-struct SurfacePoint {
-  Vec3 point;
-  std::uint32_t triangle;
-};
-
-SurfacePoint on_surface(const TriangleBvh& bvh, const Vec3& p) {
-  const SurfaceHit hit = bvh.closest_point(p);
-  if (!hit.found()) throw InvalidInputError("smooth_boundaries: the surface has no triangles");
-  return {hit.point, hit.triangle};
-}
-
-// Parameter in [0, 1] along edge [p, q] of its point closest to segment [a, b].
-double closest_on_edge(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b) {
-  const Vec3 e = q - p, d = b - a, r = p - a;
-  const double ee = e.dot(e), dd = d.dot(d), ed = e.dot(d), er = e.dot(r), dr = d.dot(r);
-  if (ee <= 0.0) return 0.0;
-  if (dd <= 0.0) return std::clamp(-er / ee, 0.0, 1.0);
-  // Minimise |p + s e - (a + t d)|^2: for a given s the best t is (ed s + dr) / dd.
-  const double denom = ee * dd - ed * ed;
-  double s = denom > 1e-14 * ee * dd ? std::clamp((ed * dr - er * dd) / denom, 0.0, 1.0) : 0.0;
-  const double t = (ed * s + dr) / dd;
-  if (t < 0.0)
-    s = std::clamp(-er / ee, 0.0, 1.0);
-  else if (t > 1.0)
-    s = std::clamp((ed - er) / ee, 0.0, 1.0);
-  return s;
-}
-
-// The edge two triangles share, as vertex ids, if they share one.
-bool shared_edge(const Tri& x, const Tri& y, std::uint32_t& p, std::uint32_t& q) {
-  int found = 0;
-  for (std::uint32_t v : x) {
-    if (v == y[0] || v == y[1] || v == y[2]) (found++ == 0 ? p : q) = v;
-  }
-  return found == 2;
-}
-
-// Whether x lies in the triangle, to rounding. A point on a vertex or edge
-// lies in every triangle there, of which the BVH names just one.
-bool lies_in(const TriangleMesh& mesh, std::uint32_t triangle, const Vec3& x) {
-  const Tri& t = mesh.triangles[triangle];
-  const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
-  const double size = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-  return closest_point_on_triangle(x, a, b, c).distance_squared <= 1e-24 * size;
-}
-
-double plane_distance(const TriangleMesh& mesh, std::uint32_t triangle, const Vec3& x) {
-  const Tri& t = mesh.triangles[triangle];
-  const Vec3 n = unit_normal(mesh, t);
-  return std::abs(n.dot(x - mesh.positions[t[0]]));
-}
-
-ProjectedCurve project_along_surface(const TriangleBvh& bvh, const std::vector<Vec3>& curve,
-                                     bool closed, double tolerance) {
-  const TriangleMesh& mesh = bvh.mesh();
-  std::vector<SurfacePoint> points;
-  points.reserve(curve.size());
-  for (const Vec3& p : curve) {
-    if (!p.allFinite()) throw InvalidInputError("smooth_boundaries: a curve point is not finite");
-    const SurfacePoint sp = on_surface(bvh, p);
-    if (points.empty() || sp.point != points.back().point) points.push_back(sp);
-  }
-  while (closed && points.size() > 1 && points.back().point == points.front().point)
-    points.pop_back();
-
-  ProjectedCurve out;
-  out.points.reserve(2 * points.size());
-  out.points.push_back(points.front().point);
-  double worst = plane_distance(mesh, points.front().triangle, points.front().point);
-  struct Pending {
-    SurfacePoint a, b;
-    std::size_t depth;
-  };
-  std::vector<Pending> stack;
-  auto emit = [&](const SurfacePoint& p) {
-    if (p.point != out.points.back()) out.points.push_back(p.point);
-    worst = std::max(worst, plane_distance(mesh, p.triangle, p.point));
-  };
-  const std::size_t segments = closed && points.size() > 1 ? points.size() : points.size() - 1;
-  for (std::size_t i = 0; i < segments; ++i) {
-    stack.push_back({points[i], points[(i + 1) % points.size()], 0});
-    while (!stack.empty()) {
-      const Pending s = stack.back();
-      stack.pop_back();
-      std::uint32_t p = 0, q = 0;
-      if (s.a.triangle == s.b.triangle || lies_in(mesh, s.b.triangle, s.a.point) ||
-          lies_in(mesh, s.a.triangle, s.b.point)) {
-        // One triangle holds both ends, so the chord too. (Without the second
-        // test, a segment from a vertex into a fan triangle not beside the one
-        // the vertex was found in is halved towards the vertex until the
-        // depth limit, leaving points a few 1e-9 apart.)
-        emit(s.b);
-      } else if (shared_edge(mesh.triangles[s.a.triangle], mesh.triangles[s.b.triangle], p, q)) {
-        const Vec3& ep = mesh.positions[p];
-        const Vec3& eq = mesh.positions[q];
-        const Vec3 x = ep + closest_on_edge(ep, eq, s.a.point, s.b.point) * (eq - ep);
-        // An end already on the shared edge is the crossing itself; a copy
-        // a rounding error away would only make a zero-length segment.
-        const double negligible = 1e-9 * (s.b.point - s.a.point).norm();
-        if ((x - s.a.point).norm() > negligible && (x - s.b.point).norm() > negligible) {
-          emit({x, s.a.triangle});
-          worst = std::max(worst, plane_distance(mesh, s.b.triangle, x));
-        }
-        emit(s.b);
-      } else {
-        const SurfacePoint m = on_surface(bvh, 0.5 * (s.a.point + s.b.point));
-        if (s.depth >= kMaxHalvings || m.point == s.a.point || m.point == s.b.point) {
-          // Left unresolved: typically a chord through a saddle vertex, whose
-          // midpoints keep landing on one side. Through the shared vertex the
-          // path stays on the surface; otherwise the segment is measured.
-          const Tri& ta = mesh.triangles[s.a.triangle];
-          const Tri& tb = mesh.triangles[s.b.triangle];
-          std::uint32_t shared = kNoVertex;
-          for (std::uint32_t v : ta) {
-            if (v == tb[0] || v == tb[1] || v == tb[2]) shared = v;
-          }
-          if (shared != kNoVertex) {
-            emit({mesh.positions[shared], s.a.triangle});
-          } else {
-            worst = std::max(worst, segment_surface_distance(bvh, s.a.point, s.b.point, tolerance));
-          }
-          emit(s.b);
-          continue;
-        }
-        stack.push_back({m, s.b, s.depth + 1});
-        stack.push_back({s.a, m, s.depth + 1});
-      }
-    }
-  }
-  if (closed && out.points.size() > 1 && out.points.back() == out.points.front())
-    out.points.pop_back();
-  out.max_surface_distance = worst;
-  return out;
-}
-
 // Which curves cross themselves or another curve: two segments that are not
 // neighbours on one curve, or that belong to different curves and share no
 // end (curves meet at junctions), come closer than `eps`. The curves lie on
@@ -725,9 +578,13 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
     throw InvalidInputError(
         "the automatic spacing factor must be positive when no spacing is given");
   }
-  const double tolerance = options.surface_tolerance > 0.0
-                               ? options.surface_tolerance
-                               : 1e-6 * bounding_box(leaves.mesh).diagonal();
+  // The walk puts the curves on the surface exactly where it can; the
+  // tolerance only measures a segment it could not resolve within the
+  // default 20 halvings.
+  ProjectionOptions projection;
+  projection.tolerance = options.surface_tolerance > 0.0
+                             ? options.surface_tolerance
+                             : 1e-6 * bounding_box(leaves.mesh).diagonal();
   std::vector<BoundaryCurve> traced_curves = trace_boundaries(leaves);
   const CurveNeighbourhood around(leaves, traced_curves);
   std::vector<SmoothBoundary> out;
@@ -741,8 +598,8 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
   for (std::size_t c = 0; c < count; ++c) {
     const BoundaryCurve& traced = traced_curves[c];
     closed[c] = traced.closed;
-    projected[c] = project_along_surface(surface, fit_curve(traced, leaves, around, options),
-                                         traced.closed, tolerance);
+    projected[c] = project_onto_surface(surface, fit_curve(traced, leaves, around, options),
+                                        traced.closed, projection);
   }
   // Moving a tight bend out to where the tool's edge ran, or smoothing across
   // a neck narrower than the key spacing, can fold a curve over itself or
@@ -761,9 +618,9 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
       fallen[c] = true;
       const BoundaryCurve& traced = traced_curves[c];
       const bool smooth = stage == 0 && options.painted_side != PaintedSide::kUnknown;
-      projected[c] = project_along_surface(
+      projected[c] = project_onto_surface(
           surface, smooth ? fit_curve(traced, leaves, around, on_staircase) : traced.points,
-          traced.closed, tolerance);
+          traced.closed, projection);
     }
     if (!any) break;
   }

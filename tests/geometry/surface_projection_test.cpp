@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -73,6 +74,24 @@ TriangleMesh cylinder(double r, double height, std::uint32_t around, std::uint32
   return m;
 }
 
+// Eight triangles round a centre vertex (index 0) at height `apex` over a
+// unit circle in z = 0; triangle k spans angles k and k + 1 (of 8).
+TriangleMesh fan(double apex) {
+  TriangleMesh m;
+  m.positions.emplace_back(0, 0, apex);
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * kPi * k / 8;
+    m.positions.emplace_back(std::cos(a), std::sin(a), 0);
+  }
+  for (std::uint32_t k = 0; k < 8; ++k) m.triangles.push_back({0, 1 + k, 1 + (k + 1) % 8});
+  return m;
+}
+
+Vec3 centroid(const TriangleMesh& m, std::uint32_t t) {
+  const Tri& tri = m.triangles[t];
+  return (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0;
+}
+
 double brute_force_distance(const TriangleMesh& mesh, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Tri& t : mesh.triangles) {
@@ -83,19 +102,57 @@ double brute_force_distance(const TriangleMesh& mesh, const Vec3& p) {
   return std::sqrt(best);
 }
 
-// Every point on the surface, every segment (the closing one too) within tolerance.
-void expect_on_surface(const TriangleBvh& bvh, const ProjectedCurve& curve, bool closed,
-                       double tolerance) {
+// Whether x lies in triangle t, to 1e-12 of its longest edge.
+bool in_triangle(const TriangleMesh& m, const Tri& t, const Vec3& x) {
+  const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+  const double size = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+  return std::sqrt(closest_point_on_triangle(x, a, b, c).distance_squared) <= 1e-12 * size;
+}
+
+// Whether some triangle holds both ends and the midpoint of [a, b], found by
+// looking at every triangle (the walk itself only asks the BVH).
+bool in_one_triangle(const TriangleMesh& m, const Vec3& a, const Vec3& b) {
+  for (const Tri& t : m.triangles) {
+    if (in_triangle(m, t, a) && in_triangle(m, t, b) && in_triangle(m, t, 0.5 * (a + b))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Every segment (the closing one too) in one triangle, and on the surface as
+// measured, with no point repeated.
+void expect_exactly_on_surface(const TriangleMesh& mesh, const TriangleBvh& bvh,
+                               const ProjectedCurve& curve, bool closed) {
   const std::size_t n = curve.points.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    EXPECT_LT(bvh.closest_point(curve.points[i]).distance, 1e-9) << "point " << i;
-  }
+  ASSERT_GE(n, 2u);
   for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i) {
-    EXPECT_LE(segment_surface_distance(bvh, curve.points[i], curve.points[(i + 1) % n], tolerance),
-              tolerance)
-        << "segment " << i;
+    const Vec3& a = curve.points[i];
+    const Vec3& b = curve.points[(i + 1) % n];
+    EXPECT_GT((b - a).norm(), 0.0) << "segment " << i;
+    EXPECT_TRUE(in_one_triangle(mesh, a, b)) << "segment " << i << " of " << n;
+    EXPECT_LE(segment_surface_distance(bvh, a, b, 1e-3), 1e-12) << "segment " << i;
   }
-  EXPECT_LE(curve.max_surface_distance, tolerance);
+  EXPECT_LE(curve.max_surface_distance, 1e-12);
+}
+
+// The projected inputs (consecutive duplicates dropped) appear in the result
+// in order, the first one first; an open curve ends with its last.
+void expect_inputs_kept(const TriangleBvh& bvh, const std::vector<Vec3>& input,
+                        const ProjectedCurve& curve, bool closed) {
+  std::size_t at = 0;
+  const Vec3 first = bvh.closest_point(input.front()).point;
+  for (std::size_t i = 0; i < input.size(); ++i) {
+    const Vec3 q = bvh.closest_point(input[i]).point;
+    if (closed && i > 0 && q == first) continue;  // a closed curve's start is not repeated
+    const auto it = std::find(curve.points.begin() + std::ptrdiff_t(at), curve.points.end(), q);
+    ASSERT_NE(it, curve.points.end()) << "input " << q.transpose() << " missing or out of order";
+    at = std::size_t(it - curve.points.begin());
+  }
+  EXPECT_EQ(curve.points.front(), first);
+  if (!closed) {
+    EXPECT_EQ(curve.points.back(), bvh.closest_point(input.back()).point);
+  }
 }
 
 using test::expect_invalid;
@@ -110,72 +167,144 @@ TEST(SurfaceProjection, PointsOffASphereLandOnTheirClosestSurfacePoint) {
     ProjectionOptions options;
     const ProjectedCurve curve = project_onto_surface(bvh, {p}, false, options);
     ASSERT_EQ(curve.points.size(), 1u);
-    EXPECT_LT(bvh.closest_point(curve.points[0]).distance, 1e-9);
+    EXPECT_LT(bvh.closest_point(curve.points[0]).distance, 1e-12);
     EXPECT_NEAR((curve.points[0] - p).norm(), brute_force_distance(mesh, p), 1e-12);
   }
 }
 
-TEST(SurfaceProjection, DensifiedCurvesStayWithinToleranceOnASphere) {
-  const TriangleMesh sphere = icosphere(4, 1.0);
+TEST(SurfaceProjection, CurvesOnASphereLieInOneTriangleASegment) {
+  const TriangleMesh sphere = icosphere(3, 1.0);
   const TriangleBvh bvh(sphere);  // keeps a reference: the mesh must outlive it
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.7, 1.4);
   for (bool closed : {false, true}) {
-    // Six points well off the sphere: a ring at 30 degrees latitude.
-    std::vector<Vec3> ring;
-    for (int k = 0; k < 6; ++k) {
-      const double a = 2 * kPi * k / 6;
-      ring.emplace_back(1.3 * std::cos(a), 1.3 * std::sin(a), 0.75);
-    }
-    std::size_t coarser_count = 0;
-    for (double tolerance : {5e-2, 1e-2, 1e-3}) {
+    for (int k = 0; k < 3; ++k) {
+      // A ring off the sphere at a random tilt, six points: long chords
+      // through the ball, their ends many triangles apart.
+      const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+      std::vector<Vec3> ring;
+      for (int j = 0; j < 6; ++j) {
+        const double a = 2 * kPi * j / 6;
+        ring.push_back(0.6 * axis + radius(rng) * (std::cos(a) * e1 + std::sin(a) * e2));
+      }
+      if (closed) ring.push_back(ring.front());  // a repeated start is not kept twice
       ProjectionOptions options;
-      options.tolerance = tolerance;
       const ProjectedCurve curve = project_onto_surface(bvh, ring, closed, options);
-      EXPECT_GT(curve.points.size(), std::max(ring.size(), coarser_count));
-      coarser_count = curve.points.size();
-      expect_on_surface(bvh, curve, closed, tolerance);
+      const std::string where = (closed ? "closed ring " : "open ring ") + std::to_string(k);
+      SCOPED_TRACE(where);
+      // Icosphere(3) edges are about 0.15 long, the chords about 1: many crossings.
+      EXPECT_GT(curve.points.size(), 4 * ring.size());
+      expect_exactly_on_surface(sphere, bvh, curve, closed);
+      expect_inputs_kept(bvh, ring, curve, closed);
       if (closed) {
-        EXPECT_GT((curve.points.back() - curve.points.front()).norm(), 0.0);
+        EXPECT_NE(curve.points.back(), curve.points.front());
       }
-      // A chord of the unit sphere sags by about L^2 / 8 in the middle, so
-      // no segment much longer than sqrt(8 tolerance) survives.
-      const double longest_allowed = 2.0 * std::sqrt(8.0 * tolerance);
-      for (std::size_t i = 0; i + 1 < curve.points.size(); ++i) {
-        EXPECT_LT((curve.points[i + 1] - curve.points[i]).norm(), longest_allowed);
-      }
+
+      // The tolerance only measures unresolved segments: with none, it changes nothing.
+      options.tolerance = 1e-9;
+      const ProjectedCurve finer = project_onto_surface(bvh, ring, closed, options);
+      EXPECT_EQ(finer.points, curve.points);
+      EXPECT_EQ(finer.max_surface_distance, curve.max_surface_distance);
     }
   }
 }
 
-TEST(SurfaceProjection, ChordAcrossACylinderIsDensified) {
-  const TriangleMesh tube = cylinder(1.0, 2.0, 128, 4);
+TEST(SurfaceProjection, QuarterTurnOnACylinderLiesInOneTriangleASegment) {
+  const TriangleMesh tube = cylinder(1.0, 2.0, 64, 5);
   const TriangleBvh bvh(tube);
-  const std::vector<Vec3> chord{Vec3(1.2, 0, 1), Vec3(0, 1.2, 1)};  // a quarter turn
-  ProjectionOptions options;
-  options.tolerance = 1e-3;
-  const ProjectedCurve curve = project_onto_surface(bvh, chord, false, options);
-  EXPECT_GT(curve.points.size(), 2u);
-  EXPECT_LT((curve.points.front() - Vec3(1, 0, 1)).norm(), 1e-9);
-  EXPECT_LT((curve.points.back() - Vec3(0, 1, 1)).norm(), 1e-9);
-  expect_on_surface(bvh, curve, false, options.tolerance);
-
-  // With one split allowed the sag cannot be removed, and the report says so.
-  options.max_depth = 1;
-  const ProjectedCurve coarse = project_onto_surface(bvh, chord, false, options);
-  EXPECT_EQ(coarse.points.size(), 3u);
-  EXPECT_GT(coarse.max_surface_distance, options.tolerance);
+  const std::vector<Vec3> chord{Vec3(1.2, 0.05, 0.7), Vec3(-0.03, 1.3, 1.3)};
+  const ProjectedCurve curve = project_onto_surface(bvh, chord, false, ProjectionOptions{});
+  // It turns by 89 degrees, past at least 15 columns of 2 triangles each
+  // (5.6 degrees wide): a point on each column edge and each diagonal.
+  EXPECT_GE(curve.points.size(), 2u + 15u + 15u);
+  expect_exactly_on_surface(tube, bvh, curve, false);
+  expect_inputs_kept(bvh, chord, curve, false);
+  // It goes round the tube, not through it.
+  for (const Vec3& p : curve.points) {
+    EXPECT_GT(std::hypot(p.x(), p.y()), std::cos(kPi / 64) - 1e-12);
+  }
 }
 
 TEST(SurfaceProjection, SegmentOnAFlatFaceIsNotSplit) {
   const TriangleMesh box = test::make_cube(Vec3::Zero(), 2.0);
   const TriangleBvh bvh(box);
-  ProjectionOptions options;
-  options.tolerance = 1e-4;
-  const ProjectedCurve curve =
-      project_onto_surface(bvh, {Vec3(0.1, 0.2, 2.5), Vec3(1.9, 1.7, 2.1)}, false, options);
+  // The top face is split along x + y = 2; both ends below it.
+  const ProjectedCurve curve = project_onto_surface(bvh, {Vec3(0.1, 0.2, 2.5), Vec3(1.2, 0.5, 2.1)},
+                                                    false, ProjectionOptions{});
   ASSERT_EQ(curve.points.size(), 2u);
   EXPECT_LT((curve.points[0] - Vec3(0.1, 0.2, 2.0)).norm(), 1e-12);
-  EXPECT_LT((curve.points[1] - Vec3(1.9, 1.7, 2.0)).norm(), 1e-12);
+  EXPECT_LT((curve.points[1] - Vec3(1.2, 0.5, 2.0)).norm(), 1e-12);
   EXPECT_LT(curve.max_surface_distance, 1e-12);
+}
+
+TEST(SurfaceProjection, SegmentAcrossAFlatFaceGetsOnePointWhereItCrossesTheEdge) {
+  const TriangleMesh box = test::make_cube(Vec3::Zero(), 2.0);
+  const TriangleBvh bvh(box);
+  const Vec3 a(0.1, 0.2, 2.0), b(1.9, 1.7, 2.0);
+  const ProjectedCurve curve =
+      project_onto_surface(bvh, {a + Vec3(0, 0, 0.5), b + Vec3(0, 0, 0.1)}, false, {});
+  ASSERT_EQ(curve.points.size(), 3u);
+  // Where the chord meets x + y = 2.
+  const double t = (2.0 - (a.x() + a.y())) / ((b - a).x() + (b - a).y());
+  EXPECT_LT((curve.points[1] - (a + t * (b - a))).norm(), 1e-12);
+  EXPECT_LT(curve.max_surface_distance, 1e-12);
+}
+
+// The case that once left points clustered a few 1e-9 apart: a segment from
+// a vertex into a triangle of its fan that is not beside the one the BVH
+// names for the vertex. The vertex lies in both, so the segment stays whole.
+TEST(SurfaceProjection, SegmentFromAVertexIntoAFarFanTriangleStaysWhole) {
+  const TriangleMesh flat = fan(0.0);
+  const TriangleBvh bvh(flat);
+  const Vec3 centre = flat.positions[0];
+  const std::uint32_t named = bvh.closest_point(centre).triangle;
+  ASSERT_LT(named, 8u);
+  for (std::uint32_t offset : {2u, 3u, 4u, 5u, 6u}) {  // sharing only the centre with `named`
+    const Vec3 inside = centroid(flat, (named + offset) % 8);
+    for (bool reversed : {false, true}) {
+      const std::vector<Vec3> segment =
+          reversed ? std::vector<Vec3>{inside, centre} : std::vector<Vec3>{centre, inside};
+      const ProjectedCurve curve = project_onto_surface(bvh, segment, false, {});
+      ASSERT_EQ(curve.points.size(), 2u) << "offset " << offset << (reversed ? " reversed" : "");
+      EXPECT_EQ(curve.points.front(), bvh.closest_point(segment.front()).point);
+      EXPECT_EQ(curve.points.back(), bvh.closest_point(segment.back()).point);
+    }
+  }
+}
+
+TEST(SurfaceProjection, HalvingLimitGoesThroughASharedVertexOrIsMeasured) {
+  // On a tube, ends a quarter turn apart: their triangles share nothing.
+  const TriangleMesh tube = cylinder(1.0, 2.0, 64, 5);
+  const TriangleBvh tube_bvh(tube);
+  const std::vector<Vec3> chord{Vec3(1.2, 0.05, 0.7), Vec3(-0.03, 1.3, 1.3)};
+  ProjectionOptions options;
+  options.tolerance = 1e-3;
+  options.max_depth = 0;
+  const ProjectedCurve straight = project_onto_surface(tube_bvh, chord, false, options);
+  ASSERT_EQ(straight.points.size(), 2u);
+  // The chord sags about 0.29 below the tube; the report says so.
+  EXPECT_GT(straight.max_surface_distance, 0.25);
+  EXPECT_EQ(straight.max_surface_distance,
+            segment_surface_distance(tube_bvh, straight.points[0], straight.points[1],
+                                     options.tolerance));
+  // One halving: two segments, each still unresolved, each measured.
+  options.max_depth = 1;
+  const ProjectedCurve once = project_onto_surface(tube_bvh, chord, false, options);
+  ASSERT_EQ(once.points.size(), 3u);
+  EXPECT_GT(once.max_surface_distance, options.tolerance);
+  EXPECT_LT(once.max_surface_distance, straight.max_surface_distance);
+
+  // Over a raised fan, ends in triangles sharing only the apex: the walk
+  // goes over the apex, on the surface, instead of under it.
+  const TriangleMesh cone = fan(0.5);
+  const TriangleBvh cone_bvh(cone);
+  const Vec3 a = centroid(cone, 0), b = centroid(cone, 3);
+  options.max_depth = 0;
+  const ProjectedCurve over = project_onto_surface(cone_bvh, {a, b}, false, options);
+  ASSERT_EQ(over.points.size(), 3u);
+  EXPECT_EQ(over.points[1], cone.positions[0]);
+  expect_exactly_on_surface(cone, cone_bvh, over, false);
 }
 
 TEST(SurfaceProjection, SegmentDistanceMatchesDenseSampling) {
