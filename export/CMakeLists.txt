@@ -1,6 +1,8 @@
 add_subdirectory(occt)
 add_subdirectory(curves)
+add_subdirectory(bodies)
 add_subdirectory(brep)
+add_subdirectory(mesh_split)
 # File output and the `shotpaint` command line. (B-rep export with OpenCASCADE
 # arrives with the multi-shot molding work; it will live here in its own
 # translation units.)

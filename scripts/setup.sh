@@ -11,7 +11,9 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           # OpenCASCADE for STEP/IGES export; its CMake targets link libtbb.so,
           # which libocct-foundation-dev does not pull in.
           libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
-          libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev)
+          libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev
+          # CGAL (header-only, with GMP/MPFR) for splitting scanned meshes.
+          libcgal-dev)
 if [ "$profile" = test ]; then
   # PrusaSlicer opens our 3MF; occt-misc ships the real STEP/IGES/BRep parts
   # the CAD tests read (/usr/share/opencascade/data).

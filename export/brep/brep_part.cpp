@@ -55,6 +55,27 @@ BrepPart make_part(const TopoDS_Shape& shape) {
   return BrepPart(std::move(impl));
 }
 
+BrepPart make_bodies(const std::vector<TopoDS_Shape>& solids, std::vector<BrepBodyInfo> info) {
+  if (solids.size() != info.size()) {
+    throw InvalidInputError("make_bodies: " + std::to_string(solids.size()) + " solids but " +
+                            std::to_string(info.size()) + " body descriptions");
+  }
+  BRep_Builder builder;
+  TopoDS_Compound all;
+  builder.MakeCompound(all);
+  for (const TopoDS_Shape& s : solids) builder.Add(all, s);
+  auto impl = std::make_unique<BrepPart::Impl>();
+  impl->shape = all;
+  impl->index();
+  if (static_cast<std::size_t>(impl->solids.Extent()) != solids.size()) {
+    throw InvalidInputError("make_bodies: every body must be one solid (" +
+                            std::to_string(solids.size()) + " bodies hold " +
+                            std::to_string(impl->solids.Extent()) + " solids)");
+  }
+  impl->bodies = std::move(info);
+  return BrepPart(std::move(impl));
+}
+
 BrepPart::BrepPart() : impl_(std::make_unique<Impl>()) {}
 BrepPart::BrepPart(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 BrepPart::BrepPart(BrepPart&&) noexcept = default;

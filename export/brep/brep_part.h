@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint {
@@ -22,6 +23,9 @@ struct Rgb {
 struct BrepBodyInfo {
   std::string name;           // as the file named it; may be empty
   std::optional<Rgb> colour;  // the body's colour, if the file gave one
+  // The molding material a split assigned to the body (STEP writes its name
+  // as the body's material); absent for parts read from files.
+  std::optional<MaterialInfo> material;
 };
 
 class BrepPart {

@@ -26,4 +26,8 @@ struct BrepPart::Impl {
 // A part around a shape built in code (no names or colours yet).
 BrepPart make_part(const TopoDS_Shape& shape);
 
+// A part whose solids are `solids`, in order, each with its info (the sizes
+// must match; InvalidInputError otherwise). Splits return their bodies so.
+BrepPart make_bodies(const std::vector<TopoDS_Shape>& solids, std::vector<BrepBodyInfo> info);
+
 }  // namespace shotpaint

@@ -1,0 +1,26 @@
+// Bodies of a split as CAD files: one named, coloured solid per body, with
+// its molding material attached, so a CAD tool's tree shows which body is
+// which shot.
+#pragma once
+
+#include <filesystem>
+
+#include "brep_part.h"
+
+namespace shotpaint {
+
+enum class BodiesCadFormat { kStep, kIges };
+
+struct BodiesCadOptions {
+  BodiesCadFormat format = BodiesCadFormat::kStep;  // STEP is written as AP214
+};
+
+// Writes every solid of `bodies` through an XCAF document: each solid a
+// top-level shape named by its BrepBodyInfo::name, coloured by its colour (or
+// its material's), and, in STEP, carrying its material's name
+// (XCAFDoc_MaterialTool). Throws InvalidInputError for a part with no solid,
+// IoError when the file cannot be written; nothing is left behind on failure.
+void write_bodies_cad(const std::filesystem::path& path, const BrepPart& bodies,
+                      const BodiesCadOptions& options = {});
+
+}  // namespace shotpaint

@@ -1,0 +1,47 @@
+// Splitting a painted, closed triangle mesh (a scanned part) into bodies for
+// multi-shot molding, with CGAL's corefinement Booleans. This header is plain:
+// CGAL stays inside mesh_split_cgal.cpp.
+#pragma once
+
+#include <vector>
+
+#include "mesh_body.h"
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/leaf_mesh.h"
+#include "shotpaint/geometry/materials.h"
+#include "split_report.h"
+
+namespace shotpaint {
+
+enum class SplitMode {
+  kSkin,  // overmold: a skin of thickness t under each painted region
+  kCut,   // cut-through: a cutting surface swept from each boundary curve
+};
+
+struct MeshSplitOptions {
+  SplitMode mode = SplitMode::kSkin;
+  // Skin thickness in model units; must be > 0, finite, and thinner than the
+  // part. Default: 1.5 mm, a usual soft-touch overmold.
+  double thickness = 1.5;
+  // Cut mode: the direction the cutting surface is swept along. Zero: each
+  // region's area-weighted mean normal.
+  Vec3 direction = Vec3::Zero();
+};
+
+struct MeshSplitResult {
+  std::vector<MeshBody> bodies;  // the substrate (material 0) first
+  SplitReport report;
+};
+
+// `painted` is the part's leaf mesh after repainting to the curves (closed,
+// outward, manifold; every triangle's material is its shot); `curves` are its
+// smooth boundaries (used by cut mode). Throws InvalidInputError naming the
+// problem, before any Boolean, for: bad options, a mesh that self-intersects
+// or does not bound a volume, nothing painted, a region covering the whole
+// part, a thickness larger than the part; TopologyError when a Boolean fails
+// (naming the step). Every returned body is closed and free of
+// self-intersections.
+MeshSplitResult split_mesh(const LeafMesh& painted, const std::vector<SmoothBoundary>& curves,
+                           const MaterialTable& materials, const MeshSplitOptions& options);
+
+}  // namespace shotpaint
