@@ -9,7 +9,8 @@
 namespace shotpaint {
 
 // Writes one binary STL per body into `folder` (created if missing), named
-// "<index>_<name>.stl" with the name reduced to letters, digits, '-' and '_'.
+// "<index>_<name>.stl" (index from 0, in body order) with the name reduced to
+// letters, digits, '-' and '_' (other runs become one '_', at most 64).
 // Returns the paths in body order. Throws InvalidInputError for an empty list
 // or a body with no triangles, IoError when a file cannot be written; on any
 // failure the files this call wrote are removed again.

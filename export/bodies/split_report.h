@@ -9,6 +9,11 @@
 
 namespace shotpaint {
 
+enum class SplitMode {
+  kSkin,  // overmold: a skin of thickness t under each painted region
+  kCut,   // cut-through: a cutting surface swept from each boundary curve
+};
+
 struct BodyReport {
   std::string name;
   std::string material;  // the material's name

@@ -8,6 +8,9 @@ add_library(shotpaint_brep
   toothbrush.cpp
   bodies_step.cpp
   body_meshes.cpp
+  body_checks.cpp
+  curve_edges.cpp
+  brep_split.cpp
 )
 target_include_directories(shotpaint_brep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(shotpaint_brep SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -16,10 +16,13 @@ struct BodiesCadOptions {
 };
 
 // Writes every solid of `bodies` through an XCAF document: each solid a
-// top-level shape named by its BrepBodyInfo::name, coloured by its colour (or
-// its material's), and, in STEP, carrying its material's name
-// (XCAFDoc_MaterialTool). Throws InvalidInputError for a part with no solid,
-// IoError when the file cannot be written; nothing is left behind on failure.
+// top-level shape named by its BrepBodyInfo::name ("body N", 1-based, when
+// empty), coloured by its colour or else its material's (display sRGB values,
+// written unchanged), and, in STEP, carrying its material's name
+// (XCAFDoc_MaterialTool; no density). IGES keeps solids as B-rep solids with
+// names and colours, but has no materials. Throws InvalidInputError for a part
+// with no solid, IoError when the file cannot be written; nothing is left
+// behind on failure.
 void write_bodies_cad(const std::filesystem::path& path, const BrepPart& bodies,
                       const BodiesCadOptions& options = {});
 

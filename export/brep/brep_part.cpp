@@ -128,7 +128,11 @@ namespace {
 std::optional<Rgb> colour_of(const Handle(XCAFDoc_ColorTool) & tool, const TopoDS_Shape& s) {
   Quantity_Color c;
   if (tool->GetColor(s, XCAFDoc_ColorSurf, c) || tool->GetColor(s, XCAFDoc_ColorGen, c)) {
-    return Rgb{c.Red(), c.Green(), c.Blue()};
+    // OCCT 7.6 keeps colours linear and reads the file's values as sRGB;
+    // display colours (ours, FreeCAD's) are the sRGB values.
+    double r = 0.0, g = 0.0, b = 0.0;
+    c.Values(r, g, b, Quantity_TOC_sRGB);
+    return Rgb{r, g, b};
   }
   return std::nullopt;
 }

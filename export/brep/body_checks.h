@@ -1,0 +1,25 @@
+// Inside the B-rep translation units only: the checks every split result
+// goes through, and the pieces of a split that more than one mode uses.
+#pragma once
+
+#include <vector>
+
+#include <TopoDS_Shape.hxx>
+
+#include "brep_part.h"
+#include "split_report.h"
+
+namespace shotpaint {
+
+// Per body: valid (BRepCheck_Analyzer), closed (every shell without free
+// edges), volume; for the whole: the volumes' sum against `input_volume` and
+// the volume every pair of bodies shares (one Boolean common per pair).
+SplitReport check_bodies(const BrepPart& bodies, double input_volume);
+
+// The solids of a shape, in map order.
+std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape);
+
+double volume_of(const TopoDS_Shape& shape);  // OCCT's Gauss rule: fast, ~1e-3
+double accurate_volume(const TopoDS_Shape& shape);  // to ~1e-6, a few seconds a body
+
+}  // namespace shotpaint

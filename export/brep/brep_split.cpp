@@ -1,0 +1,355 @@
+// The B-rep split. Skin mode imprints the boundary curves on the part's faces
+// (General Fuse splitter), gives every face the material painted on it,
+// thickens each painted patch inward (MakeThickSolidBySimple) and takes it
+// out of the part with Booleans, so skins and substrate share their faces
+// exactly. Cut mode sweeps each closed boundary along a direction into a
+// tube that splits the part.
+#include "brep_split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <BRepAlgoAPI_Common.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepOffsetAPI_MakeThickSolid.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <BRep_Tool.hxx>
+#include <GeomAPI_Interpolate.hxx>
+#include <Poly_Triangulation.hxx>
+#include <Standard_Failure.hxx>
+#include <TColgp_HArray1OfPnt.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Wire.hxx>
+
+#include "body_checks.h"
+#include "curve_edges.h"
+#include "occt_part.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/triangle_bvh.h"
+
+namespace shotpaint {
+namespace {
+
+void step(const BrepSplitOptions& o, const std::string& name) {
+  if (o.on_step) o.on_step(name);
+}
+
+std::vector<double> material_areas(const LeafMesh& painted) {
+  std::vector<double> area(kMaterialCount, 0.0);
+  for (std::size_t t = 0; t < painted.mesh.triangles.size(); ++t) {
+    const Tri& q = painted.mesh.triangles[t];
+    const Vec3 &a = painted.mesh.positions[q[0]], &b = painted.mesh.positions[q[1]],
+               &c = painted.mesh.positions[q[2]];
+    if (painted.materials[t] < kMaterialCount) area[painted.materials[t]] += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+void check_inputs(const BrepPart& part, const LeafMesh& painted, const BrepSplitOptions& o) {
+  if (!(o.thickness > 0.0) || !std::isfinite(o.thickness)) {
+    throw InvalidInputError("split: the thickness must be a positive number, got " +
+                            std::to_string(o.thickness));
+  }
+  if (!o.direction.allFinite()) throw InvalidInputError("split: the direction is not finite");
+  require_valid_solids(part, "split: the part");
+  if (painted.mesh.triangles.empty()) throw InvalidInputError("split: the painting has no triangles");
+  const std::vector<double> area = material_areas(painted);
+  double total = 0.0;
+  for (double a : area) total += a;
+  if (area[0] >= total) throw InvalidInputError("split: nothing is painted on the part");
+  for (int m = 1; m < kMaterialCount; ++m) {
+    if (area[static_cast<std::size_t>(m)] >= total) {
+      throw InvalidInputError("split: material " + std::to_string(m) +
+                              " covers the whole part, so no substrate is left");
+    }
+  }
+  if (o.mode == SplitMode::kSkin) {
+    const Box3 box = part.bounds();
+    const double smallest = (box.max - box.min).minCoeff();
+    if (o.thickness >= 0.5 * smallest) {
+      throw InvalidInputError("split: a skin " + std::to_string(o.thickness) +
+                              " thick does not fit in a part " + std::to_string(smallest) +
+                              " across at its thinnest");
+    }
+  }
+}
+
+// The material painted on a face: an area-weighted vote of its triangles'
+// centres (a light mesh of the face) over the painted leaves.
+Material material_of_face(const TopoDS_Face& face, const LeafMesh& painted, const TriangleBvh& bvh,
+                          double near) {
+  TopLoc_Location location;
+  const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, location);
+  std::map<Material, double> votes;
+  if (tri.IsNull()) return 0;
+  const gp_Trsf to_world = location.Transformation();
+  for (int t = 1; t <= tri->NbTriangles(); ++t) {
+    int n[3];
+    tri->Triangle(t).Get(n[0], n[1], n[2]);
+    const gp_Pnt a = tri->Node(n[0]).Transformed(to_world), b = tri->Node(n[1]).Transformed(to_world),
+                 c = tri->Node(n[2]).Transformed(to_world);
+    const Vec3 centre((a.X() + b.X() + c.X()) / 3, (a.Y() + b.Y() + c.Y()) / 3, (a.Z() + b.Z() + c.Z()) / 3);
+    const SurfaceHit hit = bvh.closest_point(centre);
+    if (!hit.found() || hit.distance > near) continue;  // not on the part's surface
+    const double area = 0.5 * gp_Vec(a, b).Crossed(gp_Vec(a, c)).Magnitude();
+    votes[painted.materials[hit.triangle]] += area;
+  }
+  Material best = 0;
+  double most = -1.0;
+  for (const auto& [m, v] : votes) {
+    if (v > most) most = v, best = m;
+  }
+  return most > 0.0 ? best : kMaterialCount;  // kMaterialCount: not on the surface
+}
+
+BrepBodyInfo info_for(const MaterialTable& materials, Material m, const std::string& name) {
+  const MaterialInfo& mat = materials.at(m);
+  return {name, Rgb{mat.rgb[0] / 255.0, mat.rgb[1] / 255.0, mat.rgb[2] / 255.0}, mat};
+}
+
+std::string numbered(const std::string& base, std::size_t k, std::size_t count) {
+  return count > 1 ? base + " " + std::to_string(k + 1) : base;
+}
+
+void mesh_lightly(const TopoDS_Shape& shape, double diagonal) {
+  BRepMesh_IncrementalMesh(shape, 2e-3 * diagonal, false, 0.5, false);
+}
+
+struct Pieces {
+  std::vector<TopoDS_Shape> solids;
+  std::vector<BrepBodyInfo> info;
+  std::vector<double> thickness;
+};
+
+Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                  const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
+                  const BrepSplitOptions& o) {
+  const double diagonal = part.bounds().diagonal();
+  step(o, "putting the boundary curves on the faces");
+  const TriangleBvh on_mesh(mesh.mesh);
+  BRepAlgoAPI_Splitter splitter;
+  TopTools_ListOfShape arguments, tools;
+  arguments.Append(part.impl().shape);
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    for (const TopoDS_Edge& e : curve_on_part(part, mesh, on_mesh, curves[i], i).edges) tools.Append(e);
+  }
+  step(o, "splitting the faces along the curves");
+  splitter.SetArguments(arguments);
+  splitter.SetTools(tools);
+  splitter.SetFuzzyValue(1e-6 * diagonal);
+  splitter.Build();
+  if (splitter.HasErrors()) throw TopologyError("split: imprinting the curves on the faces failed");
+  const TopoDS_Shape split = splitter.Shape();
+
+  step(o, "finding each face's material");
+  const TriangleBvh on_paint(painted.mesh);
+  mesh_lightly(split, diagonal);
+  std::map<Material, std::vector<TopoDS_Face>> patches;
+  for (TopExp_Explorer e(split, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& f = TopoDS::Face(e.Current());
+    const Material m = material_of_face(f, painted, on_paint, 1e-2 * diagonal);
+    if (m != 0 && m < kMaterialCount) patches[m].push_back(f);
+  }
+  if (patches.empty()) throw TopologyError("split: no face of the part came out painted");
+
+  Pieces out;
+  TopoDS_Shape substrate = split;
+  for (const auto& [m, faces] : patches) {
+    step(o, "thickening the " + materials.at(m).name + " skin");
+    BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
+    for (const TopoDS_Face& f : faces) sewing.Add(f);
+    sewing.Perform();
+    BRepOffsetAPI_MakeThickSolid thick;
+    thick.MakeThickSolidBySimple(sewing.SewedShape(), -o.thickness);
+    thick.Build();
+    if (!thick.IsDone()) {
+      throw TopologyError("split: thickening the " + materials.at(m).name + " region by " +
+                          std::to_string(o.thickness) + " failed");
+    }
+    const TopoDS_Shape tool = thick.Shape();
+    step(o, "cutting the " + materials.at(m).name + " skin out of the part");
+    BRepAlgoAPI_Common skin(split, tool);
+    BRepAlgoAPI_Cut rest(substrate, tool);
+    if (skin.HasErrors() || rest.HasErrors()) {
+      throw TopologyError("split: the Boolean for the " + materials.at(m).name + " skin failed");
+    }
+    substrate = rest.Shape();
+    const std::vector<TopoDS_Shape> skins = solids_of(skin.Shape());
+    if (skins.empty()) throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
+    for (std::size_t k = 0; k < skins.size(); ++k) {
+      out.solids.push_back(skins[k]);
+      out.info.push_back(info_for(materials, m, numbered(materials.at(m).name + " skin", k, skins.size())));
+    }
+  }
+  const std::vector<TopoDS_Shape> rest = solids_of(substrate);
+  if (rest.empty()) throw TopologyError("split: no substrate is left after the skins");
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    out.solids.insert(out.solids.begin() + static_cast<long>(k), rest[k]);
+    out.info.insert(out.info.begin() + static_cast<long>(k),
+                    info_for(materials, 0, numbered("substrate", k, rest.size())));
+  }
+  return out;
+}
+
+Vec3 mean_normal(const LeafMesh& painted, Material m) {
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t t = 0; t < painted.mesh.triangles.size(); ++t) {
+    if (painted.materials[t] != m) continue;
+    const Tri& q = painted.mesh.triangles[t];
+    sum += (painted.mesh.positions[q[1]] - painted.mesh.positions[q[0]])
+               .cross(painted.mesh.positions[q[2]] - painted.mesh.positions[q[0]]);
+  }
+  return sum;
+}
+
+// A B-spline through every point of a smooth curve (hundreds) has as many
+// knots, and so has its intersection with the part: OCCT's volume
+// integration then loses 1e-3 of a body's volume. The curve is smooth, so a
+// few dozen of its points carry it (the test measures how far the result
+// strays from the rest).
+constexpr std::size_t kMaxInterpolationPoints = 40;
+std::vector<gp_Pnt> thin_out(const std::vector<gp_Pnt>& points) {
+  if (points.size() <= kMaxInterpolationPoints) return points;
+  std::vector<gp_Pnt> out;
+  for (std::size_t k = 0; k < kMaxInterpolationPoints; ++k) {
+    out.push_back(points[k * points.size() / kMaxInterpolationPoints]);
+  }
+  return out;
+}
+
+// The prism a closed boundary sweeps along d: the curve projected onto a
+// plane across d (which leaves the sweep unchanged), filled, and extruded
+// from one side of the part to the other. A closed solid, so the part is cut
+// with ordinary Booleans.
+TopoDS_Shape sweep_cutter(const std::vector<Vec3>& points, const Vec3& d, double diagonal,
+                          const std::string& name) {
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& x : points) centre += x;
+  centre /= double(points.size());
+  std::vector<gp_Pnt> kept;
+  for (const Vec3& x : points) {
+    const Vec3 flat = x - (x - centre).dot(d) * d - diagonal * d;
+    const gp_Pnt q(flat.x(), flat.y(), flat.z());
+    if (kept.empty() || kept.back().Distance(q) > 1e-7 * diagonal) kept.push_back(q);
+  }
+  while (kept.size() > 1 && kept.front().Distance(kept.back()) <= 1e-7 * diagonal) kept.pop_back();
+  if (kept.size() < 3) throw TopologyError("split: " + name + " is too short to sweep");
+  kept = thin_out(kept);
+  Handle(TColgp_HArray1OfPnt) array = new TColgp_HArray1OfPnt(1, static_cast<int>(kept.size()));
+  for (std::size_t k = 0; k < kept.size(); ++k) array->SetValue(static_cast<int>(k) + 1, kept[k]);
+  GeomAPI_Interpolate interpolate(array, /*periodic=*/true, 1e-9 * diagonal);
+  interpolate.Perform();
+  if (!interpolate.IsDone()) throw TopologyError("split: " + name + " cannot be interpolated");
+  const TopoDS_Wire wire = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(interpolate.Curve())).Wire();
+  BRepBuilderAPI_MakeFace face(wire, /*OnlyPlane=*/true);
+  if (!face.IsDone()) {
+    throw TopologyError("split: " + name + ", seen along the sweep, does not bound a flat region "
+                        "(it crosses itself)");
+  }
+  const gp_Vec sweep(2.0 * diagonal * d.x(), 2.0 * diagonal * d.y(), 2.0 * diagonal * d.z());
+  return BRepPrimAPI_MakePrism(face.Face(), sweep).Shape();
+}
+
+Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                 const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
+                 const BrepSplitOptions& o) {
+  const double diagonal = part.bounds().diagonal();
+  const TriangleBvh on_mesh(mesh.mesh);
+  step(o, "sweeping the cutting surfaces");
+  std::map<Material, std::vector<TopoDS_Shape>> cutters;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const SmoothBoundary& c = curves[i];
+    const std::string name = "curve " + std::to_string(i);
+    if (!c.traced.closed) {
+      throw InvalidInputError("split: cut-through needs closed boundaries; " + name +
+                              " ends where three materials meet");
+    }
+    Vec3 d = o.direction.norm() > 0.0 ? o.direction : mean_normal(painted, c.traced.left);
+    if (!(d.norm() > 0.0)) throw InvalidInputError("split: " + name + " has no direction to sweep along");
+    d.normalize();
+    const std::vector<Vec3> points = curve_on_part(part, mesh, on_mesh, c, i).points;
+    cutters[c.traced.left].push_back(sweep_cutter(points, d, diagonal, name));
+  }
+  Pieces out;
+  TopoDS_Shape substrate = part.impl().shape;
+  for (const auto& [m, list] : cutters) {
+    step(o, "cutting out the " + materials.at(m).name + " volumes");
+    std::vector<TopoDS_Shape> pieces;
+    for (const TopoDS_Shape& cutter : list) {
+      BRepAlgoAPI_Common inside;
+      BRepAlgoAPI_Cut rest;
+      for (BRepAlgoAPI_BooleanOperation* op : {static_cast<BRepAlgoAPI_BooleanOperation*>(&inside),
+                                               static_cast<BRepAlgoAPI_BooleanOperation*>(&rest)}) {
+        TopTools_ListOfShape a, t;
+        a.Append(substrate);
+        t.Append(cutter);
+        op->SetArguments(a);
+        op->SetTools(t);
+        op->SetFuzzyValue(1e-5 * diagonal);
+        op->Build();
+      }
+      if (inside.HasErrors() || rest.HasErrors()) {
+        throw TopologyError("split: cutting the part along a " + materials.at(m).name +
+                            " boundary failed");
+      }
+      for (const TopoDS_Shape& s : solids_of(inside.Shape())) pieces.push_back(s);
+      substrate = rest.Shape();
+    }
+    if (pieces.empty()) {
+      throw TopologyError("split: the sweep of the " + materials.at(m).name + " boundary misses the part");
+    }
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      out.solids.push_back(pieces[k]);
+      out.info.push_back(info_for(materials, m, numbered(materials.at(m).name + " (cut)", k, pieces.size())));
+    }
+  }
+  const std::vector<TopoDS_Shape> rest = solids_of(substrate);
+  if (rest.empty()) throw TopologyError("split: nothing of the part is left outside the cuts");
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    out.solids.insert(out.solids.begin() + static_cast<long>(k), rest[k]);
+    out.info.insert(out.info.begin() + static_cast<long>(k),
+                    info_for(materials, 0, numbered("substrate", k, rest.size())));
+  }
+  return out;
+}
+
+}  // namespace
+
+BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
+                           const LeafMesh& painted, const std::vector<SmoothBoundary>& curves,
+                           const MaterialTable& materials, const BrepSplitOptions& options) {
+  step(options, "checking the part and the painting");
+  check_inputs(part, painted, options);
+  if (curves.empty()) throw InvalidInputError("split: the painting has no boundary curves");
+  try {
+    Pieces pieces = options.mode == SplitMode::kSkin
+                        ? skin_split(part, mesh, painted, curves, materials, options)
+                        : cut_split(part, mesh, painted, curves, materials, options);
+    step(options, "checking the bodies");
+    BrepSplitResult result{make_bodies(pieces.solids, std::move(pieces.info)), {}, {}};
+    result.report = check_bodies(result.bodies, accurate_volume(part.impl().shape));
+    for (const BodyReport& b : result.report.bodies) {
+      if (!b.valid || !b.closed) {
+        throw TopologyError("split: the body " + b.name + " came out " +
+                            (b.valid ? "open" : "invalid") + " (BRepCheck_Analyzer)");
+      }
+    }
+    return result;
+  } catch (const Standard_Failure& e) {
+    throw TopologyError(std::string("split: OpenCASCADE failed: ") + e.GetMessageString());
+  }
+}
+
+}  // namespace shotpaint

@@ -1,0 +1,227 @@
+// A curve's points are on the tessellation. Each one maps to its face's
+// (u, v) through the triangle it lies in (to_face_point). Where consecutive
+// points lie on different faces, the crossing is taken on their shared edge
+// and placed in each face's (u, v) through that edge's p-curves, so both runs
+// end exactly on the edge. A 2D interpolation per run keeps the 3D edge on
+// the surface everywhere, not only at the points.
+#include "curve_edges.h"
+
+#include <cmath>
+#include <string>
+
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepLib.hxx>
+#include <BRep_Tool.hxx>
+#include <Geom2dAPI_Interpolate.hxx>
+#include <Geom2d_BSplineCurve.hxx>
+#include <GeomAPI_ProjectPointOnCurve.hxx>
+#include <Geom_Curve.hxx>
+#include <Geom_Surface.hxx>
+#include <Standard_Failure.hxx>
+#include <TColgp_HArray1OfPnt2d.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+
+#include "occt_part.h"
+#include "shotpaint/geometry/errors.h"
+
+namespace shotpaint {
+namespace {
+
+constexpr std::size_t kMaxInterpolationPoints = 40;
+
+struct Mapped {
+  std::uint32_t face;
+  Vec2 uv;
+  Vec3 point;
+};
+
+// One stretch of the curve on one face, with its ends' (u, v).
+struct Run {
+  std::uint32_t face;
+  std::vector<Vec2> uv;
+  std::vector<Vec3> points;
+};
+
+const TopoDS_Face& face_of(const BrepPart::Impl& p, std::uint32_t f) {
+  return TopoDS::Face(p.faces(static_cast<int>(f) + 1));
+}
+
+// Where the curve passes from face a to face b between points x and y: the
+// point of their shared edge nearest the chord's middle, in both faces' (u, v).
+struct Crossing {
+  Vec2 uv_a, uv_b;
+  Vec3 point;
+};
+Crossing cross(const BrepPart::Impl& p, const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
+               const Mapped& x, const Mapped& y, const std::string& curve_name) {
+  const TopoDS_Face& a = face_of(p, x.face);
+  const TopoDS_Face& b = face_of(p, y.face);
+  const Vec3 middle = 0.5 * (x.point + y.point);
+  const gp_Pnt m(middle.x(), middle.y(), middle.z());
+  double best = std::numeric_limits<double>::infinity();
+  Crossing out{};
+  for (TopExp_Explorer e(a, TopAbs_EDGE); e.More(); e.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
+    bool shared = false;
+    for (const TopoDS_Shape& f : edge_faces.FindFromKey(edge)) shared = shared || f.IsSame(b);
+    if (!shared) continue;
+    double first = 0.0, last = 0.0;
+    const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
+    if (c.IsNull()) continue;
+    GeomAPI_ProjectPointOnCurve project(m, c, first, last);
+    if (project.NbPoints() == 0) continue;
+    const double distance = project.LowerDistance();
+    if (distance >= best) continue;
+    best = distance;
+    const double t = project.LowerDistanceParameter();
+    double fa = 0.0, la = 0.0, fb = 0.0, lb = 0.0;
+    const gp_Pnt2d ua = BRep_Tool::CurveOnSurface(edge, a, fa, la)->Value(t);
+    const gp_Pnt2d ub = BRep_Tool::CurveOnSurface(edge, b, fb, lb)->Value(t);
+    const gp_Pnt q = project.NearestPoint();
+    out = {Vec2(ua.X(), ua.Y()), Vec2(ub.X(), ub.Y()), Vec3(q.X(), q.Y(), q.Z())};
+  }
+  if (!std::isfinite(best)) {
+    throw TopologyError(curve_name + " passes from face " + std::to_string(x.face) + " to face " +
+                        std::to_string(y.face) + ", which share no edge");
+  }
+  return out;
+}
+
+void check_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y,
+                const std::string& curve_name) {
+  const Handle(Geom_Surface) s = BRep_Tool::Surface(face_of(p, x.face));
+  const bool u_jump = s->IsUPeriodic() && std::abs(y.uv.x() - x.uv.x()) > 0.5 * s->UPeriod();
+  const bool v_jump = s->IsVPeriodic() && std::abs(y.uv.y() - x.uv.y()) > 0.5 * s->VPeriod();
+  if (u_jump || v_jump) {
+    throw TopologyError(curve_name + " crosses the seam of face " + std::to_string(x.face) +
+                        ", which splitting does not handle yet");
+  }
+}
+
+TopoDS_Edge edge_on_face(const BrepPart::Impl& p, const Run& run, bool periodic, double tolerance,
+                         const std::string& curve_name) {
+  std::vector<Vec2> uv;
+  std::vector<Vec3> kept;
+  for (std::size_t i = 0; i < run.uv.size(); ++i) {
+    // OCCT throws on interpolation points closer than its tolerance.
+    if (!kept.empty() && (run.points[i] - kept.back()).norm() <= tolerance) continue;
+    uv.push_back(run.uv[i]);
+    kept.push_back(run.points[i]);
+  }
+  if (periodic && kept.size() > 1 && (kept.front() - kept.back()).norm() <= tolerance) {
+    uv.pop_back();
+    kept.pop_back();
+  }
+  // Few points make few knots: a B-spline through hundreds of points, and
+  // the faces it trims, leave OCCT's volume integration 1e-3 off.
+  if (uv.size() > kMaxInterpolationPoints) {
+    std::vector<Vec2> fewer;
+    const std::size_t last = periodic ? uv.size() : uv.size() - 1;
+    const std::size_t count = periodic ? kMaxInterpolationPoints : kMaxInterpolationPoints - 1;
+    for (std::size_t k = 0; k < count; ++k) fewer.push_back(uv[k * last / count]);
+    if (!periodic) fewer.push_back(uv.back());  // the run's end stays on its edge
+    uv = std::move(fewer);
+  }
+  if (uv.size() < (periodic ? 3u : 2u)) {
+    throw TopologyError(curve_name + " has too few distinct points on face " +
+                        std::to_string(run.face) + " to make an edge");
+  }
+  Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, static_cast<int>(uv.size()));
+  for (std::size_t i = 0; i < uv.size(); ++i) {
+    points->SetValue(static_cast<int>(i) + 1, gp_Pnt2d(uv[i].x(), uv[i].y()));
+  }
+  Geom2dAPI_Interpolate interpolate(points, periodic, 1e-12);
+  interpolate.Perform();
+  if (!interpolate.IsDone()) {
+    throw TopologyError(curve_name + ": no (u, v) interpolation on face " + std::to_string(run.face));
+  }
+  const Handle(Geom_Surface) surface = BRep_Tool::Surface(face_of(p, run.face));
+  BRepBuilderAPI_MakeEdge make(interpolate.Curve(), surface);
+  if (!make.IsDone()) {
+    throw TopologyError(curve_name + ": no edge on face " + std::to_string(run.face));
+  }
+  TopoDS_Edge edge = make.Edge();
+  BRepLib::BuildCurves3d(edge, tolerance);
+  return edge;
+}
+
+}  // namespace
+
+CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
+                          const SmoothBoundary& curve, std::size_t index) {
+  const BrepPart::Impl& p = part.impl();
+  const std::string name = "curve " + std::to_string(index) + " (materials " +
+                           std::to_string(int{curve.traced.left}) + "/" +
+                           std::to_string(int{curve.traced.right}) + ")";
+  if (curve.points.size() < 2) throw TopologyError(name + " has fewer than 2 points");
+  const double tolerance = 1e-7 * part.bounds().diagonal();
+  CurveOnPart out;
+  std::vector<Mapped> mapped;
+  mapped.reserve(curve.points.size());
+  for (const Vec3& x : curve.points) {
+    const SurfaceHit hit = bvh.closest_point(x);
+    if (!hit.found()) throw TopologyError(name + ": the tessellation has no triangles");
+    const FacePoint f = to_face_point(part, mesh, hit.triangle, hit.barycentric);
+    mapped.push_back({f.face, f.uv, f.point});
+    out.points.push_back(f.point);
+    out.max_move = std::max(out.max_move, (f.point - x).norm());
+  }
+
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndAncestors(p.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  const bool closed = curve.traced.closed;
+  const std::size_t n = mapped.size();
+  // A closed curve starts right after a change of face, so no run wraps round.
+  std::size_t start = 0;
+  if (closed) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (mapped[i].face != mapped[(i + 1) % n].face) {
+        start = (i + 1) % n;
+        break;
+      }
+    }
+  }
+  const std::size_t steps = closed ? n : n - 1;
+  std::vector<Run> runs;
+  Run run{mapped[start].face, {mapped[start].uv}, {mapped[start].point}};
+  bool crossed = false;
+  try {
+    for (std::size_t k = 0; k < steps; ++k) {
+      const Mapped& x = mapped[(start + k) % n];
+      const Mapped& y = mapped[(start + k + 1) % n];
+      if (x.face == y.face) {
+        check_seam(p, x, y, name);
+        run.uv.push_back(y.uv);
+        run.points.push_back(y.point);
+        continue;
+      }
+      const Crossing c = cross(p, edge_faces, x, y, name);
+      run.uv.push_back(c.uv_a);
+      run.points.push_back(c.point);
+      runs.push_back(std::move(run));
+      run = Run{y.face, {c.uv_b, y.uv}, {c.point, y.point}};
+      crossed = true;
+    }
+    if (closed && crossed) {
+      // The last step crossed into the first run's face: that crossing is
+      // where the first run begins.
+      runs.front().uv.insert(runs.front().uv.begin(), run.uv.front());
+      runs.front().points.insert(runs.front().points.begin(), run.points.front());
+    } else {
+      runs.push_back(std::move(run));
+    }
+    for (const Run& r : runs) {
+      out.edges.push_back(edge_on_face(p, r, closed && !crossed, tolerance, name));
+    }
+  } catch (const Standard_Failure& e) {
+    throw TopologyError(name + ": OpenCASCADE failed putting it on the faces: " +
+                        e.GetMessageString());
+  }
+  return out;
+}
+
+}  // namespace shotpaint

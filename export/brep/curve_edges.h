@@ -1,0 +1,33 @@
+// Inside the B-rep translation units only: a smooth boundary curve found on
+// the tessellation, turned into edges lying exactly on the part's faces.
+#pragma once
+
+#include <vector>
+
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+
+#include "brep_part.h"
+#include "brep_tessellation.h"
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/triangle_bvh.h"
+
+namespace shotpaint {
+
+struct CurveOnPart {
+  std::vector<TopoDS_Edge> edges;  // in curve order; each on one face
+  std::vector<Vec3> points;        // the curve's points moved onto the exact faces
+  double max_move = 0.0;           // largest distance a point moved to get there
+};
+
+// Maps every point of `curve` (on the tessellation, found with `bvh` over
+// `mesh.mesh`) onto its B-rep face, cuts the curve where it passes from one
+// face to a neighbour (at the shared edge, through its p-curves), and
+// interpolates each run as a 2D B-spline in the face's (u, v): the edges lie
+// on the surfaces exactly. Throws TopologyError naming the curve and the
+// faces when it passes between faces that share no edge, or across a
+// periodic face's seam.
+CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
+                          const SmoothBoundary& curve, std::size_t index);
+
+}  // namespace shotpaint

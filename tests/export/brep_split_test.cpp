@@ -1,0 +1,123 @@
+#include "brep_split.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/painted_mesh.h"
+#include "toothbrush.h"
+
+namespace shotpaint {
+namespace {
+
+// The toothbrush with a thumb pad painted on top of its grip: a short
+// stroke along x, its samples put on the tessellation.
+struct PaintedBrush {
+  BrepPart part = make_toothbrush_part();
+  TessellatedPart mesh;
+  LeafMesh leaves;
+  std::vector<SmoothBoundary> curves;
+  double painted_area = 0.0;
+};
+
+PaintedBrush paint_brush(double radius, Material material = 1) {
+  PaintedBrush b;
+  b.mesh = tessellate(b.part);
+  PaintedMesh painted(b.mesh.mesh);
+  const double x0 = toothbrush_grip_x();
+  Stroke stroke{0, {}};
+  for (int k = 0; k <= 10; ++k) {
+    StrokeSample s;
+    const Vec3 above(x0 - 10.0 + 2.0 * k, 0.0, 30.0);
+    s.position = painted.surface().closest_point(above).point;
+    s.radius = radius;
+    s.material = material;
+    stroke.samples.push_back(s);
+  }
+  painted.paint_stroke(stroke);
+  b.leaves = extract_leaf_mesh(painted.forest());
+  b.curves = smooth_boundaries(b.leaves, painted.surface());
+  for (std::size_t t = 0; t < b.leaves.mesh.triangles.size(); ++t) {
+    if (b.leaves.materials[t] != material) continue;
+    const Tri& q = b.leaves.mesh.triangles[t];
+    const auto& p = b.leaves.mesh.positions;
+    b.painted_area += 0.5 * (p[q[1]] - p[q[0]]).cross(p[q[2]] - p[q[0]]).norm();
+  }
+  return b;
+}
+
+void expect_sound(const BrepSplitResult& r, double part_volume) {
+  for (const BodyReport& body : r.report.bodies) {
+    std::printf("  body %s: volume %.4f valid %d closed %d\n", body.name.c_str(), body.volume, body.valid, body.closed);
+  }
+  std::printf("  part %.4f, sum error %.3g, overlap %.3g\n", part_volume, r.report.volume_sum_error, r.report.overlap_volume);
+  for (const BodyReport& body : r.report.bodies) {
+    EXPECT_TRUE(body.valid) << body.name;
+    EXPECT_TRUE(body.closed) << body.name;
+    EXPECT_GT(body.volume, 0.0) << body.name;
+  }
+  EXPECT_LE(r.report.volume_sum_error, 1e-6);
+  EXPECT_LE(r.report.overlap_volume, 1e-6 * part_volume);
+  EXPECT_NEAR(r.report.input_volume, part_volume, 1e-9 * part_volume);
+}
+
+TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
+  const PaintedBrush b = paint_brush(4.0);
+  ASSERT_EQ(b.curves.size(), 1u);
+  MaterialTable materials;
+  BrepSplitOptions options;
+  options.thickness = 1.0;
+  std::vector<std::string> steps;
+  options.on_step = [&](const std::string& s) { steps.push_back(s); };
+  const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+  ASSERT_EQ(r.report.bodies.size(), 2u);
+  EXPECT_EQ(r.report.bodies[0].name, "substrate");
+  EXPECT_EQ(r.report.bodies[0].material_id, 0);
+  EXPECT_EQ(r.report.bodies[1].material_id, 1);
+  expect_sound(r, b.part.volume());
+  // A skin 1 mm thick under the pad: its volume is the pad's area times the
+  // thickness, less on a convex surface (inner side shorter by ~t/r, r >= 7).
+  const double skin = r.report.bodies[1].volume;
+  std::printf("  pad area %.2f mm2, skin volume %.2f mm3 (area x t = %.2f)\n", b.painted_area, skin,
+              b.painted_area * options.thickness);
+  EXPECT_LT(skin, 1.02 * b.painted_area * options.thickness);
+  EXPECT_GT(skin, 0.8 * b.painted_area * options.thickness);
+  EXPECT_GE(steps.size(), 4u);
+}
+
+TEST(BrepSplit, CutThroughAlongTheVertical) {
+  const PaintedBrush b = paint_brush(4.0);
+  ASSERT_EQ(b.curves.size(), 1u);
+  MaterialTable materials;
+  BrepSplitOptions options;
+  options.mode = SplitMode::kCut;
+  options.direction = Vec3::UnitZ();
+  const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+  ASSERT_GE(r.report.bodies.size(), 2u);
+  expect_sound(r, b.part.volume());
+  bool cut = false;
+  for (const BodyReport& body : r.report.bodies) cut = cut || body.material_id == 1;
+  EXPECT_TRUE(cut);
+}
+
+TEST(BrepSplit, BadInputIsRefusedBeforeAnyWork) {
+  const PaintedBrush b = paint_brush(4.0);
+  MaterialTable materials;
+  for (double bad : {0.0, -1.0, std::nan(""), 1000.0}) {
+    BrepSplitOptions o;
+    o.thickness = bad;
+    EXPECT_THROW(split_part(b.part, b.mesh, b.leaves, b.curves, materials, o), InvalidInputError)
+        << bad;
+  }
+  LeafMesh nothing = b.leaves;
+  std::fill(nothing.materials.begin(), nothing.materials.end(), Material{0});
+  EXPECT_THROW(split_part(b.part, b.mesh, nothing, b.curves, materials, {}), InvalidInputError);
+  LeafMesh everything = b.leaves;
+  std::fill(everything.materials.begin(), everything.materials.end(), Material{2});
+  EXPECT_THROW(split_part(b.part, b.mesh, everything, b.curves, materials, {}), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace shotpaint
