@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Shotpaint needs, only those missing.
 #   scripts/setup.sh build   what building and running the main job needs
-#   scripts/setup.sh test    that, plus what the tests drive (PrusaSlicer, OCCT sample parts)
+#   scripts/setup.sh test    that, plus what the tests drive (PrusaSlicer, FreeCAD, OCCT sample parts)
 set -euo pipefail
 
 profile="${1:-build}"
@@ -15,9 +15,10 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           # CGAL (header-only, with GMP/MPFR) for splitting scanned meshes.
           libcgal-dev)
 if [ "$profile" = test ]; then
-  # PrusaSlicer opens our 3MF; occt-misc ships the real STEP/IGES/BRep parts
-  # the CAD tests read (/usr/share/opencascade/data).
-  packages+=(prusa-slicer occt-misc)
+  # PrusaSlicer opens our 3MF and FreeCAD our STEP (its GUI under Xvfb);
+  # occt-misc ships the real STEP/IGES/BRep parts the CAD tests read
+  # (/usr/share/opencascade/data).
+  packages+=(prusa-slicer freecad xvfb xauth occt-misc)
 elif [ "$profile" != build ]; then
   echo "usage: scripts/setup.sh [build|test]" >&2
   exit 2
