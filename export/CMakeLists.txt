@@ -14,8 +14,10 @@ add_executable(shotpaint
   cli/paint_command.cpp
   cli/boundary_command.cpp
   cli/trim_command.cpp
+  cli/split_command.cpp
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves
+  shotpaint_brep shotpaint_bodies
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shotpaint RUNTIME DESTINATION bin)

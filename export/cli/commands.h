@@ -11,5 +11,6 @@ void add_info_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_boundary_command(CLI::App& app);
 void add_trim_command(CLI::App& app);
+void add_split_command(CLI::App& app);
 
 }  // namespace shotpaint::cli

@@ -1,0 +1,220 @@
+// shotpaint split: paint (or load a painting of) a CAD part, turn the
+// boundaries into smooth curves, split the part into one body per shot and
+// write the bodies as STEP/IGES, 3MF and STL, with a report of the checks.
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "bodies_3mf.h"
+#include "bodies_stl.h"
+#include "bodies_step.h"
+#include "body_meshes.h"
+#include "brep_split.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "shotpaint/geometry/atomic_file.h"
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/corner_filter.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/leaf_mesh.h"
+#include "staged_outputs.h"
+
+namespace shotpaint::cli {
+namespace {
+
+struct SplitArgs {
+  std::string input, paint, strokes, output, three_mf, stl_dir, report, materials;
+  std::string mode = "skin", thickness = "1.5", direction, deflection;
+};
+
+Vec3 parse_direction(const std::string& text) {
+  Vec3 d = Vec3::Zero();
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t comma = k < 2 ? text.find(',', at) : text.size();
+    if (comma == std::string::npos) {
+      throw InvalidInputError("--direction: \"" + text + "\" is not three numbers x,y,z");
+    }
+    d[k] = parse_number("--direction", text.substr(at, comma - at));
+    at = comma + 1;
+  }
+  if (!d.allFinite() || !(d.norm() > 0.0)) {
+    throw InvalidInputError("--direction: \"" + text + "\" is not a direction");
+  }
+  return d.normalized();
+}
+
+bool is_cad(const fs::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" ||
+         ext == ".brp";
+}
+
+BodiesCadFormat cad_format(const fs::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".step" || ext == ".stp") return BodiesCadFormat::kStep;
+  if (ext == ".iges" || ext == ".igs") return BodiesCadFormat::kIges;
+  throw InvalidInputError("-o " + p.string() + ": the bodies are written as .step/.stp or .iges/.igs");
+}
+
+nlohmann::json report_json(const SplitReport& r, const nlohmann::json& steps) {
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const BodyReport& b : r.bodies) {
+    bodies.push_back({{"name", b.name}, {"material", b.material}, {"material_id", b.material_id},
+                      {"volume", b.volume}, {"valid", b.valid}, {"closed", b.closed}});
+  }
+  return {{"bodies", bodies},
+          {"input_volume", r.input_volume},
+          {"volume_sum_error", r.volume_sum_error},
+          {"overlap_volume", r.overlap_volume},
+          {"steps", steps}};
+}
+
+void run_split(const SplitArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  // Everything that can be checked before the work is checked first.
+  if (a.paint.empty() == a.strokes.empty()) {
+    throw InvalidInputError("split: give the painting either as --paint PAINTED.3mf or as --strokes STROKES.jsonl");
+  }
+  if (!is_cad(a.input)) {
+    throw InvalidInputError(a.input + ": split takes a CAD part (.step, .stp, .iges, .igs, .brep); "
+                            "scanned meshes are not wired to the command line yet");
+  }
+  BrepSplitOptions options;
+  if (a.mode == "skin") {
+    options.mode = SplitMode::kSkin;
+  } else if (a.mode == "cut") {
+    options.mode = SplitMode::kCut;
+  } else {
+    throw InvalidInputError("--mode: \"" + a.mode + "\" is neither skin nor cut");
+  }
+  options.thickness = parse_number("--thickness", a.thickness);
+  if (!(options.thickness > 0.0) || !std::isfinite(options.thickness)) {
+    throw InvalidInputError("--thickness: must be a positive number, got " + a.thickness);
+  }
+  if (!a.direction.empty()) options.direction = parse_direction(a.direction);
+  TessellationOptions tessellation;
+  if (!a.deflection.empty()) tessellation.linear_deflection = parse_number("--deflection", a.deflection);
+  const BodiesCadFormat format = cad_format(a.output);
+
+  StagedOutputs outputs;
+  BrepSplitResult result;
+  MaterialTable materials;
+  nlohmann::json steps = nlohmann::json::array();
+  std::vector<MeshBody> meshes;
+  outputs.add("-o", a.output, [&](const fs::path& p) {
+    BodiesCadOptions o;
+    o.format = format;
+    write_bodies_cad(p, result.bodies, o);
+  });
+  if (!a.three_mf.empty()) {
+    outputs.add("--3mf", a.three_mf, [&](const fs::path& p) { write_bodies_3mf(p, meshes); });
+  }
+  if (!a.report.empty()) {
+    outputs.add("--report", a.report, [&](const fs::path& p) {
+      write_file_atomically(p, [&](const fs::path& tmp) {
+        std::ofstream out(tmp);
+        out << report_json(result.report, steps).dump(2) << "\n";
+        if (!out) throw IoError(tmp.string() + ": cannot write");
+      });
+    });
+  }
+  outputs.check_not(a.input);
+  if (!a.paint.empty()) outputs.check_not(a.paint);
+
+  Progress progress("split");
+  Clock::time_point started = Clock::now();
+  std::string current;
+  auto begin = [&](const std::string& name) {
+    const Clock::time_point now = Clock::now();
+    if (!current.empty()) {
+      steps.push_back({{"step", current}, {"seconds", std::chrono::duration<double>(now - started).count()}});
+    }
+    current = name;
+    started = now;
+    progress.stage(name);
+  };
+
+  begin("reading the part");
+  const BrepPart part = read_brep_part(a.input);
+  require_valid_solids(part, a.input);
+  begin("tessellating");
+  const TessellatedPart mesh = tessellate(part, tessellation);
+  begin("painting");
+  LoadedPart painted;
+  if (!a.paint.empty()) {
+    painted = load_part(a.paint, BrushOptions{});
+  } else {
+    painted.mesh = std::make_unique<PaintedMesh>(mesh.mesh);
+    paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
+  }
+  materials = painted.materials;
+  if (!a.materials.empty()) materials = read_materials_json(a.materials);
+  painted.mesh->settle();
+  begin("filtering sharp corners");
+  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
+  begin("tracing and smoothing the boundaries");
+  const LeafMesh leaves = extract_leaf_mesh(painted.mesh->forest());
+  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.mesh->surface());
+  options.on_step = [&](const std::string& name) { begin(name); };
+  result = split_part(part, mesh, leaves, curves, materials, options);
+  if (!a.three_mf.empty() || !a.stl_dir.empty()) {
+    begin("meshing the bodies");
+    meshes = body_meshes(result.bodies, tessellation);
+  }
+  begin("writing");
+  outputs.commit();
+  if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, meshes);
+  begin("");
+  progress.done();
+
+  std::cout << "split " << a.input << " (" << a.mode << "): " << result.report.bodies.size()
+            << " bodies\n";
+  for (const BodyReport& b : result.report.bodies) {
+    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
+              << (b.valid ? ", valid" : ", INVALID") << (b.closed ? ", closed" : ", OPEN") << "\n";
+  }
+  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
+            << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";
+}
+
+}  // namespace
+
+void add_split_command(CLI::App& app) {
+  auto args = std::make_shared<SplitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "split", "Split a painted CAD part into one body per shot, for multi-shot molding");
+  cmd->add_option("input", args->input, "The CAD part (.step, .stp, .iges, .igs, .brep)")->required();
+  cmd->add_option("--paint", args->paint,
+                  "Its painting, as a 3MF painted on the part (e.g. by 'shotpaint paint')");
+  cmd->add_option("--strokes", args->strokes, "Or a stroke session (.jsonl) to paint it with");
+  cmd->add_option("--mode", args->mode,
+                  "skin: a skin under each painted region (overmold); cut: cut through along "
+                  "each boundary")
+      ->capture_default_str();
+  cmd->add_option("--thickness", args->thickness, "Skin thickness, model units")->capture_default_str();
+  cmd->add_option("--direction", args->direction,
+                  "Cut mode: sweep direction x,y,z (default: each region's mean normal)");
+  cmd->add_option("-o,--output", args->output, "The bodies as STEP (.step/.stp) or IGES (.iges/.igs)")
+      ->required();
+  cmd->add_option("--3mf", args->three_mf, "Also write the bodies as a 3MF, one object per body");
+  cmd->add_option("--stl-dir", args->stl_dir, "Also write one STL per body into this folder");
+  cmd->add_option("--report", args->report,
+                  "Write the checks as JSON: bodies (name, material, volume, valid, closed), "
+                  "volume_sum_error, overlap_volume, step timings");
+  cmd->add_option("--materials", args->materials, "Material names and colours (JSON list)");
+  cmd->add_option("--deflection", args->deflection,
+                  "Tessellation deflection, model units (default 0.1% of the part's size)");
+  cmd->callback([args] { run_split(*args); });
+}
+
+}  // namespace shotpaint::cli

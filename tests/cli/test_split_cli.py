@@ -1,0 +1,134 @@
+"""Command-line tests of `shotpaint split` on a real STEP part.
+
+The part is a box that the real FreeCAD writes as STEP (freecadcmd, headless);
+the strokes paint a dab on its top. Every bad input must give a non-zero exit,
+one line on stderr naming what is wrong, and no output file.
+"""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+import zipfile
+
+from test_cli import run, write_strokes
+
+FREECADCMD = "/usr/bin/freecadcmd"
+BOX = (80.0, 40.0, 20.0)  # the box's size; its top face is at z = 20
+
+MAKE_BOX = """
+import Part
+Part.makeBox({0}, {1}, {2}).exportStep(r"{3}")
+"""
+
+
+def make_box_step(folder):
+    path = os.path.join(folder, "box.step")
+    script = os.path.join(folder, "make_box.py")
+    with open(script, "w") as f:
+        f.write(MAKE_BOX.format(*BOX, path))
+    env = dict(os.environ, HOME=folder)
+    subprocess.run([FREECADCMD, script], stdin=subprocess.DEVNULL, capture_output=True, env=env,
+                   timeout=300, check=False)
+    return path
+
+
+def dab_strokes(path, radius=6.0, material=1):
+    """One stroke of five samples along x across the top's middle."""
+    samples = [{"stroke": 0, "t": 0.1 * k, "p": [34.0 + 3.0 * k, 20.0, BOX[2]], "r": radius,
+                "m": material} for k in range(5)]
+    write_strokes(path, samples)
+
+
+@unittest.skipUnless(os.access(FREECADCMD, os.X_OK), "FreeCAD is needed to write the STEP part")
+class SplitCliTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.mkdtemp(prefix="shotpaint-split-")
+        cls.step = make_box_step(cls.folder)
+        if not os.path.exists(cls.step):
+            raise unittest.SkipTest("FreeCAD did not write the box")
+        cls.strokes = os.path.join(cls.folder, "dab.jsonl")
+        dab_strokes(cls.strokes)
+
+    def out(self, name):
+        return os.path.join(self.folder, name)
+
+    def test_skin_split_writes_every_file_and_a_sound_report(self):
+        step, three_mf, stl, report = (self.out("skin.step"), self.out("skin.3mf"),
+                                       self.out("skin_stl"), self.out("skin.json"))
+        r = run("split", self.step, "--strokes", self.strokes, "--mode", "skin", "--thickness", "2",
+                "-o", step, "--3mf", three_mf, "--stl-dir", stl, "--report", report)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            rep = json.load(f)
+        self.assertEqual([b["name"] for b in rep["bodies"]], ["substrate", "Paint 1 skin"])
+        for b in rep["bodies"]:
+            self.assertTrue(b["valid"] and b["closed"], b)
+        box_volume = BOX[0] * BOX[1] * BOX[2]
+        self.assertAlmostEqual(rep["input_volume"], box_volume, delta=1e-6 * box_volume)
+        self.assertLessEqual(rep["volume_sum_error"], 1e-6)
+        self.assertLessEqual(rep["overlap_volume"], 1e-6 * box_volume)
+        # On a flat top the skin is the painted area times the thickness.
+        skin = rep["bodies"][1]["volume"]
+        self.assertGreater(skin, 2.0 * 3.14159 * 5.0 ** 2)
+        self.assertLess(skin, 2.0 * (12.0 + 2 * 6.0) * (2 * 6.0))
+        self.assertTrue(any(s["step"].startswith("thickening") for s in rep["steps"]))
+        with zipfile.ZipFile(three_mf) as z:
+            model = z.read("3D/3dmodel.model").decode()
+        self.assertEqual(model.count("<object "), 2)
+        self.assertEqual(sorted(os.listdir(stl)), ["0_substrate.stl", "1_Paint_1_skin.stl"])
+        with open(step) as f:
+            text = f.read()
+        self.assertIn("Paint 1 skin", text)
+        self.assertIn("substrate", text)
+
+    def test_cut_split_gives_the_column_under_the_dab(self):
+        step, report = self.out("cut.step"), self.out("cut.json")
+        r = run("split", self.step, "--strokes", self.strokes, "--mode", "cut", "-o", step,
+                "--report", report)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            rep = json.load(f)
+        self.assertEqual(len(rep["bodies"]), 2)
+        self.assertLessEqual(rep["volume_sum_error"], 1e-6)
+        column = rep["bodies"][1]["volume"]
+        # A vertical column through the whole height under the painted area.
+        self.assertGreater(column, BOX[2] * 3.14159 * 5.0 ** 2)
+        self.assertLess(column, BOX[2] * (12.0 + 2 * 6.0) * (2 * 6.0))
+
+    def expect_refused(self, args, words):
+        target = self.out("refused.step")
+        r = run("split", *args, "-o", target)
+        self.assertNotEqual(r.returncode, 0, r.stdout)
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        self.assertEqual(len(lines), 1, r.stderr)
+        for w in words:
+            self.assertIn(w, lines[0])
+        self.assertFalse(os.path.exists(target))
+
+    def test_bad_input_is_refused_with_one_line_and_no_file(self):
+        s = self.strokes
+        self.expect_refused([self.step, "--strokes", s, "--thickness", "0"], ["--thickness"])
+        self.expect_refused([self.step, "--strokes", s, "--thickness", "-1"], ["--thickness"])
+        self.expect_refused([self.step, "--strokes", s, "--thickness", "nan"], ["--thickness"])
+        self.expect_refused([self.step, "--strokes", s, "--thickness", "500"], ["does not fit"])
+        self.expect_refused([self.step, "--strokes", s, "--mode", "melt"], ["--mode"])
+        self.expect_refused([self.step], ["--paint", "--strokes"])
+        self.expect_refused([self.step, "--strokes", s, "--direction", "0,0,0"], ["--direction"])
+        self.expect_refused([self.out("missing.step"), "--strokes", s], ["missing.step"])
+        mesh = self.out("part.stl")
+        with open(mesh, "w") as f:
+            f.write("solid x\nendsolid x\n")
+        self.expect_refused([mesh, "--strokes", s], ["CAD part"])
+        broken = self.out("broken.step")
+        with open(broken, "w") as f:
+            f.write("ISO-10303-21;\nHEADER;\nnot really\n")
+        self.expect_refused([broken, "--strokes", s], ["broken.step"])
+        nothing = self.out("nothing.jsonl")
+        dab_strokes(nothing, material=0)
+        self.expect_refused([self.step, "--strokes", nothing], ["nothing is painted"])
+
+
+if __name__ == "__main__":
+    unittest.main()
