@@ -3,7 +3,17 @@
 #include <cmath>
 #include <string>
 
+#include <algorithm>
+
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <GeomLProp_SLProps.hxx>
+#include <Geom_Surface.hxx>
+#include <IntCurvesFace_ShapeIntersector.hxx>
+#include <Poly_Triangulation.hxx>
+#include <TopoDS.hxx>
+#include <gp_Lin.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Tool.hxx>
@@ -19,6 +29,7 @@
 namespace shotpaint {
 namespace {
 constexpr double kAreaFraction = 5e-4;
+const double kHeadOn = std::cos(30.0 * M_PI / 180.0);
 }  // namespace
 
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape) {
@@ -48,6 +59,53 @@ double accurate_volume(const TopoDS_Shape& shape) {
   divide.MaxArea() = kAreaFraction * area.Mass();
   divide.Perform();
   return volume_of(divide.Result());
+}
+
+ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<TopoDS_Shape>& patch,
+                                double thickness) {
+  ThicknessSamples out;
+  IntCurvesFace_ShapeIntersector rays;
+  rays.Load(skin, 1e-7 * thickness);
+  for (const TopoDS_Shape& shape : patch) {
+    const TopoDS_Face& face = TopoDS::Face(shape);
+    TopLoc_Location location;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, location);
+    if (tri.IsNull()) continue;
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    if (!tri->HasUVNodes()) continue;
+    for (int t = 1; t <= tri->NbTriangles(); ++t) {
+      int n[3];
+      tri->Triangle(t).Get(n[0], n[1], n[2]);
+      const gp_XY uv = (tri->UVNode(n[0]).XY() + tri->UVNode(n[1]).XY() + tri->UVNode(n[2]).XY()) / 3.0;
+      GeomLProp_SLProps props(surface, uv.X(), uv.Y(), 1, 1e-9);
+      if (!props.IsNormalDefined()) continue;
+      gp_Dir outward = props.Normal();
+      if (reversed) outward.Reverse();
+      const gp_Pnt start = props.Value().Translated(gp_Vec(outward) * (1e-3 * thickness));
+      const gp_Lin ray(start, outward.Reversed());
+      rays.Perform(ray, 2e-3 * thickness, 3.0 * thickness);
+      double best = -1.0;
+      for (int i = 1; i <= rays.NbPnt(); ++i) {
+        const double w = rays.WParameter(i) - 1e-3 * thickness;
+        if (w < 0.05 * thickness) continue;  // the outer face itself
+        // The inner face is met nearly head-on; a side wall at a slant.
+        BRepAdaptor_Surface hit(rays.Face(i));
+        BRepLProp_SLProps at(hit, rays.UParameter(i), rays.VParameter(i), 1, 1e-9);
+        if (!at.IsNormalDefined() || std::abs(at.Normal().Dot(outward)) < kHeadOn) continue;
+        if (best < 0.0 || w < best) best = w;
+      }
+      if (best > 0.0) out.values.push_back(best);
+    }
+  }
+  if (!out.values.empty()) {
+    std::vector<double> sorted = out.values;
+    std::sort(sorted.begin(), sorted.end());
+    out.min = sorted.front();
+    out.max = sorted.back();
+    out.median = sorted[sorted.size() / 2];
+  }
+  return out;
 }
 
 SplitReport check_bodies(const BrepPart& bodies, double input_volume) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <TopoDS_Shape.hxx>
+#include <TopoDS_Face.hxx>
 
 #include "brep_part.h"
 #include "split_report.h"
@@ -15,6 +16,18 @@ namespace shotpaint {
 // edges), volume; for the whole: the volumes' sum against `input_volume` and
 // the volume every pair of bodies shares (one Boolean common per pair).
 SplitReport check_bodies(const BrepPart& bodies, double input_volume);
+
+struct ThicknessSamples {
+  std::vector<double> values;  // one per ray that met the inner face
+  double min = 0.0, median = 0.0, max = 0.0;
+};
+
+// A skin's thickness: rays from the centres of the patch's triangles (a
+// light mesh of `patch`, the skin's outer faces) straight inward, to where
+// they meet the skin's inner face. Hits on the side walls (at the patch's
+// border, met at a slant) are left out.
+ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<TopoDS_Shape>& patch,
+                                double thickness);
 
 // The solids of a shape, in map order.
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape);

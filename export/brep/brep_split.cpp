@@ -130,7 +130,7 @@ void mesh_lightly(const TopoDS_Shape& shape, double diagonal) {
 struct Pieces {
   std::vector<TopoDS_Shape> solids;
   std::vector<BrepBodyInfo> info;
-  std::vector<double> thickness;
+  std::vector<SkinThickness> thickness;
 };
 
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
@@ -188,6 +188,10 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     substrate = rest.Shape();
     const std::vector<TopoDS_Shape> skins = solids_of(skin.Shape());
     if (skins.empty()) throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
+    step(o, "measuring the " + materials.at(m).name + " skin's thickness");
+    const std::vector<TopoDS_Shape> patch(faces.begin(), faces.end());
+    const ThicknessSamples t = skin_thickness(skin.Shape(), patch, o.thickness);
+    out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
     for (std::size_t k = 0; k < skins.size(); ++k) {
       out.solids.push_back(skins[k]);
       out.info.push_back(info_for(materials, m, numbered(materials.at(m).name + " skin", k, skins.size())));
@@ -338,7 +342,8 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
                         ? skin_split(part, mesh, painted, curves, materials, options)
                         : cut_split(part, mesh, painted, curves, materials, options);
     step(options, "checking the bodies");
-    BrepSplitResult result{make_bodies(pieces.solids, std::move(pieces.info)), {}, {}};
+    BrepSplitResult result{make_bodies(pieces.solids, std::move(pieces.info)), {},
+                           std::move(pieces.thickness)};
     result.report = check_bodies(result.bodies, accurate_volume(part.impl().shape));
     for (const BodyReport& b : result.report.bodies) {
       if (!b.valid || !b.closed) {

@@ -32,10 +32,18 @@ struct BrepSplitOptions {
   std::function<void(const std::string&)> on_step;
 };
 
+// Skin mode: the thickness measured along inward rays from the painted
+// faces to the skin's inner face (side walls at the border left out).
+struct SkinThickness {
+  std::string material;
+  std::size_t samples = 0;
+  double min = 0.0, median = 0.0, max = 0.0;
+};
+
 struct BrepSplitResult {
-  BrepPart bodies;  // solids: the substrate first, then one per painted material
+  BrepPart bodies;  // solids: the substrate first, then the painted materials' bodies
   SplitReport report;
-  std::vector<double> skin_thickness;  // skin mode: measured mean thickness per skin body
+  std::vector<SkinThickness> skin_thickness;  // skin mode: one per painted material
 };
 
 // `mesh` is `part`'s tessellation; `painted` is a leaf mesh painted on it (same

@@ -66,13 +66,20 @@ BodiesCadFormat cad_format(const fs::path& p) {
   throw InvalidInputError("-o " + p.string() + ": the bodies are written as .step/.stp or .iges/.igs");
 }
 
-nlohmann::json report_json(const SplitReport& r, const nlohmann::json& steps) {
+nlohmann::json report_json(const BrepSplitResult& result, const nlohmann::json& steps) {
+  const SplitReport& r = result.report;
   nlohmann::json bodies = nlohmann::json::array();
   for (const BodyReport& b : r.bodies) {
     bodies.push_back({{"name", b.name}, {"material", b.material}, {"material_id", b.material_id},
                       {"volume", b.volume}, {"valid", b.valid}, {"closed", b.closed}});
   }
+  nlohmann::json thickness = nlohmann::json::array();
+  for (const SkinThickness& t : result.skin_thickness) {
+    thickness.push_back({{"material", t.material}, {"samples", t.samples}, {"min", t.min},
+                         {"median", t.median}, {"max", t.max}});
+  }
   return {{"bodies", bodies},
+          {"skin_thickness", thickness},
           {"input_volume", r.input_volume},
           {"volume_sum_error", r.volume_sum_error},
           {"overlap_volume", r.overlap_volume},
@@ -123,7 +130,7 @@ void run_split(const SplitArgs& a) {
     outputs.add("--report", a.report, [&](const fs::path& p) {
       write_file_atomically(p, [&](const fs::path& tmp) {
         std::ofstream out(tmp);
-        out << report_json(result.report, steps).dump(2) << "\n";
+        out << report_json(result, steps).dump(2) << "\n";
         if (!out) throw IoError(tmp.string() + ": cannot write");
       });
     });
@@ -182,6 +189,11 @@ void run_split(const SplitArgs& a) {
   for (const BodyReport& b : result.report.bodies) {
     std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
               << (b.valid ? ", valid" : ", INVALID") << (b.closed ? ", closed" : ", OPEN") << "\n";
+  }
+  for (const SkinThickness& t : result.skin_thickness) {
+    std::cout << "  " << t.material << " skin thickness over " << t.samples << " rays: "
+              << number(t.min) << " to " << number(t.max) << " (median " << number(t.median)
+              << ")\n";
   }
   std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
             << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";

@@ -74,6 +74,10 @@ class SplitCliTest(unittest.TestCase):
         self.assertGreater(skin, 2.0 * 3.14159 * 5.0 ** 2)
         self.assertLess(skin, 2.0 * (12.0 + 2 * 6.0) * (2 * 6.0))
         self.assertTrue(any(s["step"].startswith("thickening") for s in rep["steps"]))
+        [t] = rep["skin_thickness"]
+        self.assertGreater(t["samples"], 10)
+        for k in ("min", "median", "max"):
+            self.assertAlmostEqual(t[k], 2.0, delta=0.02)
         with zipfile.ZipFile(three_mf) as z:
             model = z.read("3D/3dmodel.model").decode()
         self.assertEqual(model.count("<object "), 2)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "export_test_support.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_mesh.h"
 #include "toothbrush.h"
@@ -39,12 +40,7 @@ PaintedBrush paint_brush(double radius, Material material = 1) {
   painted.paint_stroke(stroke);
   b.leaves = extract_leaf_mesh(painted.forest());
   b.curves = smooth_boundaries(b.leaves, painted.surface());
-  for (std::size_t t = 0; t < b.leaves.mesh.triangles.size(); ++t) {
-    if (b.leaves.materials[t] != material) continue;
-    const Tri& q = b.leaves.mesh.triangles[t];
-    const auto& p = b.leaves.mesh.positions;
-    b.painted_area += 0.5 * (p[q[1]] - p[q[0]]).cross(p[q[2]] - p[q[0]]).norm();
-  }
+  b.painted_area = test::painted_area(b.leaves, material);
   return b;
 }
 
@@ -85,6 +81,14 @@ TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
   EXPECT_LT(skin, 1.02 * b.painted_area * options.thickness);
   EXPECT_GT(skin, 0.8 * b.painted_area * options.thickness);
   EXPECT_GE(steps.size(), 4u);
+  // The check: the skin is t thick (1%) wherever the geometry allows.
+  ASSERT_EQ(r.skin_thickness.size(), 1u);
+  const SkinThickness& t = r.skin_thickness[0];
+  std::printf("  thickness over %zu rays: min %.5f median %.5f max %.5f\n", t.samples, t.min, t.median, t.max);
+  EXPECT_GT(t.samples, 20u);
+  EXPECT_NEAR(t.median, options.thickness, 0.01 * options.thickness);
+  EXPECT_NEAR(t.min, options.thickness, 0.01 * options.thickness);
+  EXPECT_NEAR(t.max, options.thickness, 0.01 * options.thickness);
 }
 
 TEST(BrepSplit, CutThroughAlongTheVertical) {
