@@ -13,11 +13,6 @@
 
 namespace shotpaint {
 
-enum class SplitMode {
-  kSkin,  // overmold: a skin of thickness t under each painted region
-  kCut,   // cut-through: a cutting surface swept from each boundary curve
-};
-
 struct MeshSplitOptions {
   SplitMode mode = SplitMode::kSkin;
   // Skin thickness in model units; must be > 0, finite, and thinner than the
@@ -34,13 +29,18 @@ struct MeshSplitResult {
 };
 
 // `painted` is the part's leaf mesh after repainting to the curves (closed,
-// outward, manifold; every triangle's material is its shot); `curves` are its
-// smooth boundaries (used by cut mode). Throws InvalidInputError naming the
-// problem, before any Boolean, for: bad options, a mesh that self-intersects
-// or does not bound a volume, nothing painted, a region covering the whole
-// part, a thickness larger than the part; TopologyError when a Boolean fails
-// (naming the step). Every returned body is closed and free of
-// self-intersections.
+// manifold; every triangle's material is its shot); `curves` are its smooth
+// boundaries (cut mode: each closed; the mesh's border along it is swept).
+// Returns the substrate ("substrate", material 0) first, then one body per
+// painted material in id order, "<material> skin" or "<material> (cut)" (a
+// material painted in several patches: one body of several pieces). Throws
+// InvalidInputError naming the problem, before any Boolean, for: bad options,
+// a mesh that self-intersects or does not bound a volume, nothing painted, a
+// region covering the whole part, a thickness not thinner than the part, an
+// open curve; and, naming the material, for a thickness the curvature cannot
+// take or a curve that folds seen along the cut direction. TopologyError when
+// a Boolean fails or a body would pinch (naming the step). Every returned body
+// is closed and free of self-intersections (checked after rounding).
 MeshSplitResult split_mesh(const LeafMesh& painted, const std::vector<SmoothBoundary>& curves,
                            const MaterialTable& materials, const MeshSplitOptions& options);
 
