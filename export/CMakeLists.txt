@@ -18,6 +18,6 @@ add_executable(shotpaint
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves
-  shotpaint_brep shotpaint_bodies
+  shotpaint_brep shotpaint_bodies shotpaint_mesh_split
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shotpaint RUNTIME DESTINATION bin)

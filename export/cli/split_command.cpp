@@ -19,6 +19,8 @@
 #include "brep_split.h"
 #include "cli_support.h"
 #include "commands.h"
+#include "mesh_split.h"
+#include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/boundary_curves.h"
 #include "shotpaint/geometry/corner_filter.h"
@@ -86,15 +88,87 @@ nlohmann::json report_json(const BrepSplitResult& result, const nlohmann::json& 
           {"steps", steps}};
 }
 
+// A scanned mesh: the same painting and curves, then the regions are
+// repainted to the curves and split with CGAL. The bodies are meshes, so the
+// output is a 3MF (a STEP of meshes is not written yet).
+void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
+  std::string ext = fs::path(a.output).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".3mf") {
+    throw InvalidInputError("-o " + a.output + ": a mesh's bodies are written as .3mf (STEP is for "
+                            "CAD parts)");
+  }
+  if (!a.three_mf.empty()) throw InvalidInputError("--3mf: -o already writes the 3MF for a mesh");
+  MeshSplitOptions options;
+  options.mode = brep_options.mode;
+  options.thickness = brep_options.thickness;
+  options.direction = brep_options.direction;
+  StagedOutputs outputs;
+  MeshSplitResult result;
+  nlohmann::json steps = nlohmann::json::array();
+  outputs.add("-o", a.output, [&](const fs::path& p) { write_bodies_3mf(p, result.bodies); });
+  if (!a.report.empty()) {
+    outputs.add("--report", a.report, [&](const fs::path& p) {
+      write_file_atomically(p, [&](const fs::path& tmp) {
+        std::ofstream out(tmp);
+        BrepSplitResult shown;
+        shown.report = result.report;
+        out << report_json(shown, steps).dump(2) << "\n";
+        if (!out) throw IoError(tmp.string() + ": cannot write");
+      });
+    });
+  }
+  outputs.check_not(a.input);
+  if (!a.paint.empty()) outputs.check_not(a.paint);
+  Progress progress("split");
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point started = Clock::now();
+  std::string current;
+  auto begin = [&](const std::string& name) {
+    const Clock::time_point now = Clock::now();
+    if (!current.empty()) {
+      steps.push_back({{"step", current}, {"seconds", std::chrono::duration<double>(now - started).count()}});
+    }
+    current = name;
+    started = now;
+    progress.stage(name);
+  };
+  begin("reading and painting the mesh");
+  LoadedPart painted = load_part(a.paint.empty() ? a.input : a.paint, BrushOptions{});
+  if (!a.strokes.empty()) paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
+  MaterialTable materials = painted.materials;
+  if (!a.materials.empty()) materials = read_materials_json(a.materials);
+  painted.mesh->settle();
+  begin("filtering sharp corners");
+  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
+  begin("tracing and smoothing the boundaries");
+  const LeafMesh leaves = extract_leaf_mesh(painted.mesh->forest());
+  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.mesh->surface());
+  begin("repainting to the curves");
+  const LeafMesh repainted = repaint_to_curves(leaves, curves).mesh;
+  begin("splitting with CGAL");
+  result = split_mesh(repainted, curves, materials, options);
+  begin("writing");
+  outputs.commit();
+  if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, result.bodies);
+  begin("");
+  progress.done();
+  std::cout << "split " << a.input << " (" << a.mode << ", mesh): " << result.bodies.size()
+            << " bodies\n";
+  for (const BodyReport& b : result.report.bodies) {
+    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
+              << (b.valid ? ", free of self-intersections" : ", SELF-INTERSECTING")
+              << (b.closed ? ", closed" : ", OPEN") << "\n";
+  }
+  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
+            << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";
+}
+
 void run_split(const SplitArgs& a) {
   using Clock = std::chrono::steady_clock;
   // Everything that can be checked before the work is checked first.
   if (a.paint.empty() == a.strokes.empty()) {
     throw InvalidInputError("split: give the painting either as --paint PAINTED.3mf or as --strokes STROKES.jsonl");
-  }
-  if (!is_cad(a.input)) {
-    throw InvalidInputError(a.input + ": split takes a CAD part (.step, .stp, .iges, .igs, .brep); "
-                            "scanned meshes are not wired to the command line yet");
   }
   BrepSplitOptions options;
   if (a.mode == "skin") {
@@ -111,6 +185,10 @@ void run_split(const SplitArgs& a) {
   if (!a.direction.empty()) options.direction = parse_direction(a.direction);
   TessellationOptions tessellation;
   if (!a.deflection.empty()) tessellation.linear_deflection = parse_number("--deflection", a.deflection);
+  if (!is_cad(a.input)) {
+    run_mesh_split(a, options);
+    return;
+  }
   const BodiesCadFormat format = cad_format(a.output);
 
   StagedOutputs outputs;
@@ -205,7 +283,10 @@ void add_split_command(CLI::App& app) {
   auto args = std::make_shared<SplitArgs>();
   CLI::App* cmd = app.add_subcommand(
       "split", "Split a painted CAD part into one body per shot, for multi-shot molding");
-  cmd->add_option("input", args->input, "The CAD part (.step, .stp, .iges, .igs, .brep)")->required();
+  cmd->add_option("input", args->input,
+                  "The part: CAD (.step, .stp, .iges, .igs, .brep) or a closed mesh (.stl, .obj, "
+                  ".off, .ply, .3mf)")
+      ->required();
   cmd->add_option("--paint", args->paint,
                   "Its painting, as a 3MF painted on the part (e.g. by 'shotpaint paint')");
   cmd->add_option("--strokes", args->strokes, "Or a stroke session (.jsonl) to paint it with");
@@ -216,7 +297,8 @@ void add_split_command(CLI::App& app) {
   cmd->add_option("--thickness", args->thickness, "Skin thickness, model units")->capture_default_str();
   cmd->add_option("--direction", args->direction,
                   "Cut mode: sweep direction x,y,z (default: each region's mean normal)");
-  cmd->add_option("-o,--output", args->output, "The bodies as STEP (.step/.stp) or IGES (.iges/.igs)")
+  cmd->add_option("-o,--output", args->output,
+                  "The bodies: STEP (.step/.stp) or IGES (.iges/.igs) for a CAD part, 3MF for a mesh")
       ->required();
   cmd->add_option("--3mf", args->three_mf, "Also write the bodies as a 3MF, one object per body");
   cmd->add_option("--stl-dir", args->stl_dir, "Also write one STL per body into this folder");

@@ -11,7 +11,7 @@ import tempfile
 import unittest
 import zipfile
 
-from test_cli import run, write_strokes
+from test_cli import box_triangles, run, write_binary_stl, write_strokes
 
 FREECADCMD = "/usr/bin/freecadcmd"
 BOX = (80.0, 40.0, 20.0)  # the box's size; its top face is at z = 20
@@ -101,9 +101,34 @@ class SplitCliTest(unittest.TestCase):
         self.assertGreater(column, BOX[2] * 3.14159 * 5.0 ** 2)
         self.assertLess(column, BOX[2] * (12.0 + 2 * 6.0) * (2 * 6.0))
 
+    def test_a_closed_mesh_is_split_with_cgal(self):
+        mesh, out, report = self.out("box.stl"), self.out("mesh.3mf"), self.out("mesh.json")
+        write_binary_stl(mesh, box_triangles((0, 0, 0), BOX))
+        r = run("split", mesh, "--strokes", self.strokes, "--thickness", "2", "-o", out,
+                "--report", report)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            rep = json.load(f)
+        self.assertEqual(len(rep["bodies"]), 2)
+        for b in rep["bodies"]:
+            self.assertTrue(b["valid"] and b["closed"], b)
+        self.assertLessEqual(rep["volume_sum_error"], 1e-4)
+        skin = rep["bodies"][1]["volume"]
+        self.assertGreater(skin, 2.0 * 3.14159 * 5.0 ** 2)
+        self.assertLess(skin, 2.0 * (12.0 + 2 * 6.0) * (2 * 6.0))
+        with zipfile.ZipFile(out) as z:
+            self.assertEqual(z.read("3D/3dmodel.model").decode().count("<object "), 2)
+        # A mesh's bodies are meshes: STEP is refused before any work.
+        r = run("split", mesh, "--strokes", self.strokes, "-o", self.out("mesh.step"))
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn(".3mf", r.stderr)
+        self.assertFalse(os.path.exists(self.out("mesh.step")))
+
     def expect_refused(self, args, words):
         target = self.out("refused.step")
-        r = run("split", *args, "-o", target)
+        if "-o" not in args:
+            args = [*args, "-o", target]
+        r = run("split", *args)
         self.assertNotEqual(r.returncode, 0, r.stdout)
         lines = [l for l in r.stderr.splitlines() if l.strip()]
         self.assertEqual(len(lines), 1, r.stderr)
@@ -124,7 +149,7 @@ class SplitCliTest(unittest.TestCase):
         mesh = self.out("part.stl")
         with open(mesh, "w") as f:
             f.write("solid x\nendsolid x\n")
-        self.expect_refused([mesh, "--strokes", s], ["CAD part"])
+        self.expect_refused([mesh, "--strokes", s, "-o", self.out("m.3mf")], ["part.stl"])
         broken = self.out("broken.step")
         with open(broken, "w") as f:
             f.write("ISO-10303-21;\nHEADER;\nnot really\n")
