@@ -32,6 +32,7 @@ add_library(shotpaint_geometry
   src/subdivision_forest.cpp
   src/surface_projection.cpp
   src/triangle_bvh.cpp
+  src/zip_package.cpp
 )
 target_include_directories(shotpaint_geometry PUBLIC include)
 target_link_libraries(shotpaint_geometry

@@ -25,6 +25,7 @@ add_executable(geometry_tests
   geometry/subdivision_test.cpp
   geometry/surface_projection_test.cpp
   geometry/triangle_bvh_test.cpp
+  geometry/zip_package_test.cpp
 )
 target_include_directories(geometry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(geometry_tests PRIVATE shotpaint_geometry GTest::gtest_main)
@@ -39,7 +40,7 @@ gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 # installed) with Debian's Python.
 if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
   add_test(NAME cli_tests
-    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli
+    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set_tests_properties(cli_tests PROPERTIES
     ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"

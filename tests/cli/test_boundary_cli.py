@@ -58,14 +58,16 @@ def write_3mf(path, vertices, triangles, paint=None):
         z.writestr("3D/3dmodel.model", model)
 
 
-@unittest.skipUnless(BIN, "SHOTPAINT_BIN is not set")
-class BoundaryCliTest(unittest.TestCase):
+class PaintedBoxTestCase(unittest.TestCase):
+    """A scratch folder holding the box as box.stl, and the steps that the
+    command tests share: painting it, reading `info`, expecting a failure.
+    It has no tests of its own; test_trim_cli builds on it too."""
+
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
         self.dir = self.tmp.name
         self.box = self.path("box.stl")
         write_binary_stl(self.box, box_triangles(BOX_LO, BOX_HI))
-        self.curves = self.path("curves.json")
 
     def tearDown(self):
         self.tmp.cleanup()
@@ -81,6 +83,31 @@ class BoundaryCliTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         return out
 
+    def info(self, path):
+        r = run("info", path, "--json")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return json.loads(r.stdout)
+
+    def expect_failure(self, args, *fragments):
+        """A non-zero exit with one line on stderr holding every fragment, and no new file."""
+        before = set(os.listdir(self.dir))
+        r = run(*args)
+        self.assertNotEqual(r.returncode, 0, r.stdout)
+        lines = r.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, r.stderr)
+        for fragment in fragments:
+            self.assertIn(fragment, lines[0])
+        self.assertEqual(sorted(set(os.listdir(self.dir)) - before), [],
+                         "an output file was left behind")
+        return lines[0]
+
+
+@unittest.skipUnless(BIN, "SHOTPAINT_BIN is not set")
+class BoundaryCliTest(PaintedBoxTestCase):
+    def setUp(self):
+        super().setUp()
+        self.curves = self.path("curves.json")
+
     def dab(self):
         x, y = DAB_CENTRE
         return self.paint([{"stroke": 0, "t": 0, "p": [x, y, 10], "r": DAB_RADIUS, "m": 1}])
@@ -92,23 +119,6 @@ class BoundaryCliTest(unittest.TestCase):
         self.assertEqual(r.stderr, "")
         with open(self.curves) as f:
             return json.load(f)["curves"], r.stdout
-
-    def info(self, path):
-        r = run("info", path, "--json")
-        self.assertEqual(r.returncode, 0, r.stderr)
-        return json.loads(r.stdout)
-
-    def expect_failure(self, args, *fragments):
-        before = set(os.listdir(self.dir))
-        r = run(*args)
-        self.assertNotEqual(r.returncode, 0, r.stdout)
-        lines = r.stderr.strip().splitlines()
-        self.assertEqual(len(lines), 1, r.stderr)
-        for fragment in fragments:
-            self.assertIn(fragment, lines[0])
-        self.assertEqual(sorted(set(os.listdir(self.dir)) - before), [],
-                         "an output file was left behind")
-        return lines[0]
 
     # --- what works -------------------------------------------------------
 

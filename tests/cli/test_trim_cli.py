@@ -8,14 +8,12 @@ import json
 import math
 import os
 import re
-import tempfile
 import unittest
 
-from test_boundary_cli import enclosed_area_xy, write_3mf
-from test_cli import BIN, box_triangles, run, write_binary_stl, write_strokes
+from test_boundary_cli import BOX_HI, BOX_LO, PaintedBoxTestCase, enclosed_area_xy, write_3mf
+from test_cli import BIN, box_triangles, run
 
-# The box the dab lands on, its top face at z = 10.
-BOX_LO, BOX_HI = (0, 0, 0), (40, 40, 10)
+# The dab lands on the box's top face, at z = 10.
 TOP = 10
 CX, CY = 20.0, 20.0
 DAB_RADIUS = 4.0
@@ -41,32 +39,16 @@ def area_between_line_and_arc(line, r, start, end, samples=400):
 
 
 @unittest.skipUnless(BIN, "SHOTPAINT_BIN is not set")
-class TrimCliTest(unittest.TestCase):
+class TrimCliTest(PaintedBoxTestCase):
     def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.dir = self.tmp.name
-        self.box = self.path("box.stl")
-        write_binary_stl(self.box, box_triangles(BOX_LO, BOX_HI))
+        super().setUp()
         self.out = self.path("out.3mf")
 
-    def tearDown(self):
-        self.tmp.cleanup()
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
     def dab(self, material=1, name="painted.3mf"):
-        strokes = self.path(name + ".jsonl")
-        write_strokes(strokes, [{"stroke": 0, "t": 0, "p": [CX, CY, TOP], "r": DAB_RADIUS, "m": material}])
-        painted = self.path(name)
-        r = run("paint", self.box, "--strokes", strokes, "-o", painted)
-        self.assertEqual(r.returncode, 0, r.stderr)
-        return painted
+        return self.paint([{"stroke": 0, "t": 0, "p": [CX, CY, TOP], "r": DAB_RADIUS, "m": material}], name)
 
     def area(self, painted, material=1):
-        r = run("info", painted, "--json")
-        self.assertEqual(r.returncode, 0, r.stderr)
-        areas = {m["id"]: m["area"] for m in json.loads(r.stdout)["materials"]}
+        areas = {m["id"]: m["area"] for m in self.info(painted)["materials"]}
         return areas.get(material, 0.0)
 
     def curve(self, painted):
@@ -98,18 +80,6 @@ class TrimCliTest(unittest.TestCase):
         return {"region": int(m.group(1)), "other": int(m.group(2)), "trimmed": int(m.group(3)),
                 "extended": int(m.group(4)), "stretch": float(m.group(5)), "added": int(m.group(6)),
                 "edge": float(m.group(7)), "stdout": r.stdout}
-
-    def expect_failure(self, args, *fragments):
-        before = set(os.listdir(self.dir))
-        r = run(*args)
-        self.assertNotEqual(r.returncode, 0, r.stdout)
-        lines = r.stderr.strip().splitlines()
-        self.assertEqual(len(lines), 1, r.stderr)
-        for fragment in fragments:
-            self.assertIn(fragment, lines[0])
-        self.assertEqual(sorted(set(os.listdir(self.dir)) - before), [],
-                         "an output file was left behind")
-        return lines[0]
 
     def chord(self, r, h=2.0, points=7):
         """from/to where the chord x = CX + h meets the circle of radius r, and the chord."""

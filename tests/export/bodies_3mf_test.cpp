@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "export_test_support.h"
 #include "shotpaint/geometry/errors.h"
 
 namespace shotpaint {
@@ -23,46 +24,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kPrusaSlicer = "/usr/bin/prusa-slicer";
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(SHOTPAINT_TEST_TMP) / ("bodies_3mf_" + name);
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
-
-std::size_t entry_count(const fs::path& folder) {
-  return static_cast<std::size_t>(
-      std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-// Axis-aligned box [origin, origin + size], outward: corner k has x = bit 0,
-// y = bit 1, z = bit 2.
-TriangleMesh make_box(const Vec3& origin, const Vec3& size) {
-  TriangleMesh mesh;
-  for (int k = 0; k < 8; ++k) {
-    mesh.positions.push_back(origin + Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1).cwiseProduct(size));
-  }
-  mesh.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return mesh;
-}
-
-// A tetrahedron with coordinates that have no short decimal form, outward.
-TriangleMesh make_tetrahedron() {
-  TriangleMesh mesh;
-  mesh.positions = {Vec3(0.1, 1.0 / 3.0, -2.0 / 7.0), Vec3(std::sqrt(2.0), 0.2, 0.0),
-                    Vec3(0.3, std::sqrt(3.0), 1e-7), Vec3(0.5, 0.6, std::acos(-1.0))};
-  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
-  return mesh;
-}
-
 MeshBody body(const std::string& name, Material id, const std::string& material,
               std::array<std::uint8_t, 3> rgb, TriangleMesh mesh) {
   return MeshBody{name, MaterialInfo{id, material, rgb}, std::move(mesh)};
@@ -71,9 +32,9 @@ MeshBody body(const std::string& name, Material id, const std::string& material,
 std::vector<MeshBody> two_bodies() {
   // The skin (material 3) first and the substrate (material 0) second, so that
   // the group's id order differs from the body order.
-  return {body("TPE grip skin", 3, "TPE grip", {0x20, 0x60, 0xc0}, make_tetrahedron()),
+  return {body("TPE grip skin", 3, "TPE grip", {0x20, 0x60, 0xc0}, test::make_tetrahedron()),
           body("substrate", 0, "PP substrate", {0x80, 0x80, 0x80},
-               make_box(Vec3(-1.5, 2.25, 1e3), Vec3(3.0, 1.0 / 3.0, 0.7)))};
+               test::make_box(Vec3(-1.5, 2.25, 1e3), Vec3(3.0, 1.0 / 3.0, 0.7)))};
 }
 
 // A 3MF package with the given entries, for the broken-file tests.
@@ -134,7 +95,7 @@ std::string tetra_model(
 }
 
 fs::path package_with_model(const std::string& name, const std::string& model) {
-  const fs::path path = fresh_folder(name) / "in.3mf";
+  const fs::path path = test::fresh_folder("bodies_3mf_" + name) / "in.3mf";
   write_zip(path, {{"3D/3dmodel.model", model}});
   return path;
 }
@@ -156,18 +117,18 @@ ParseError expect_parse_error(const fs::path& path) {
 
 void expect_refused(const std::vector<MeshBody>& bodies, const std::string& needle,
                     const std::string& name) {
-  const fs::path folder = fresh_folder(name);
+  const fs::path folder = test::fresh_folder("bodies_3mf_" + name);
   try {
     write_bodies_3mf(folder / "out.3mf", bodies);
     ADD_FAILURE() << "expected InvalidInputError (" << needle << ")";
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
-  EXPECT_EQ(entry_count(folder), 0u) << "nothing may be written";
+  EXPECT_EQ(test::entry_count(folder), 0u) << "nothing may be written";
 }
 
 TEST(Bodies3mf, RoundTripKeepsNamesMaterialsAndExactPositions) {
-  const fs::path path = fresh_folder("round_trip") / "bodies.3mf";
+  const fs::path path = test::fresh_folder("bodies_3mf_round_trip") / "bodies.3mf";
   const std::vector<MeshBody> bodies = two_bodies();
   write_bodies_3mf(path, bodies);
   const std::vector<MeshBody> back = read_bodies_3mf(path);
@@ -190,11 +151,11 @@ TEST(Bodies3mf, RoundTripKeepsNamesMaterialsAndExactPositions) {
 }
 
 TEST(Bodies3mf, PackageHasCorePartsOneGroupAndOneObjectPerBody) {
-  const fs::path path = fresh_folder("package") / "bodies.3mf";
+  const fs::path path = test::fresh_folder("bodies_3mf_package") / "bodies.3mf";
   std::vector<MeshBody> bodies = two_bodies();
   // A third body sharing the skin's material adds no base material.
   bodies.push_back(body("second skin", 3, "TPE grip", {0x20, 0x60, 0xc0},
-                        make_box(Vec3(5, 5, 5), Vec3(1, 2, 3))));
+                        test::make_box(Vec3(5, 5, 5), Vec3(1, 2, 3))));
   write_bodies_3mf(path, bodies);
   EXPECT_NE(read_entry(path, "[Content_Types].xml").find("3dmanufacturing-3dmodel+xml"),
             std::string::npos);
@@ -278,22 +239,22 @@ TEST(Bodies3mf, RefusesBodiesThatAreNotClosedOutwardSolids) {
 }
 
 TEST(Bodies3mf, FailedWriteLeavesTheOldFileAlone) {
-  const fs::path folder = fresh_folder("keep_old");
+  const fs::path folder = test::fresh_folder("bodies_3mf_keep_old");
   const fs::path path = folder / "bodies.3mf";
   write_bodies_3mf(path, two_bodies());
-  const std::string before = read_text(path);
+  const std::string before = test::read_text(path);
   std::vector<MeshBody> broken = two_bodies();
   broken[0].mesh.triangles.pop_back();
   EXPECT_THROW(write_bodies_3mf(path, broken), InvalidInputError);
-  EXPECT_EQ(read_text(path), before);
-  EXPECT_EQ(entry_count(folder), 1u);
+  EXPECT_EQ(test::read_text(path), before);
+  EXPECT_EQ(test::entry_count(folder), 1u);
   EXPECT_THROW(write_bodies_3mf(folder / "no" / "such" / "x.3mf", two_bodies()), IoError);
 }
 
 TEST(Bodies3mf, ReadsTransformsUnitsAndRelationshipTarget) {
   // A package whose model part lives elsewhere (named by _rels/.rels), in
   // centimetres, with an item transform that scales x by 2 and shifts by (1,2,3).
-  const fs::path path = fresh_folder("transform") / "in.3mf";
+  const fs::path path = test::fresh_folder("bodies_3mf_transform") / "in.3mf";
   const std::string rels =
       "<?xml version=\"1.0\"?><Relationships "
       "xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\"><Relationship "
@@ -325,7 +286,7 @@ TEST(Bodies3mf, ReadsColourWithAlphaAndPindex) {
 }
 
 TEST(Bodies3mf, BrokenFilesGiveTypedErrorsNamingThePlace) {
-  const fs::path folder = fresh_folder("broken");
+  const fs::path folder = test::fresh_folder("bodies_3mf_broken");
   EXPECT_THROW(read_bodies_3mf(folder / "missing.3mf"), IoError);
 
   const fs::path text = folder / "text.3mf";
@@ -409,17 +370,17 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
 // each its own object, where we put them.
 TEST(Bodies3mf, PrusaSlicerLoadsAndSlicesTwoBodies) {
   if (::access(kPrusaSlicer, X_OK) != 0) GTEST_SKIP() << kPrusaSlicer << " is not installed";
-  const fs::path folder = fresh_folder("prusaslicer");
+  const fs::path folder = test::fresh_folder("bodies_3mf_prusaslicer");
   const fs::path model = folder / "two_boxes.3mf";
   const fs::path gcode = folder / "two_boxes.gcode";
   const fs::path log = folder / "prusa-slicer.log";
   write_bodies_3mf(model, {body("left box", 0, "PP substrate", {0x80, 0x80, 0x80},
-                                make_box(Vec3(90, 95, 0), Vec3(10, 10, 5))),
+                                test::make_box(Vec3(90, 95, 0), Vec3(10, 10, 5))),
                            body("right box", 1, "TPE grip", {0xd6, 0x27, 0x28},
-                                make_box(Vec3(110, 95, 0), Vec3(10, 10, 5)))});
+                                test::make_box(Vec3(110, 95, 0), Vec3(10, 10, 5)))});
 
-  ASSERT_EQ(run_prusa_slicer("--info '" + model.string() + "'", log), 0) << read_text(log);
-  const std::string info = read_text(log);
+  ASSERT_EQ(run_prusa_slicer("--info '" + model.string() + "'", log), 0) << test::read_text(log);
+  const std::string info = test::read_text(log);
   EXPECT_EQ(count_of(info, "number_of_facets = 12"), 2u) << info;
   EXPECT_EQ(count_of(info, "manifold = yes"), 2u) << info;
   EXPECT_NE(info.find("min_x = 90.000000"), std::string::npos) << info;
@@ -429,9 +390,9 @@ TEST(Bodies3mf, PrusaSlicerLoadsAndSlicesTwoBodies) {
                                  "' '" + model.string() + "'",
                              log),
             0)
-      << read_text(log);
-  const std::string text = read_text(gcode);
-  ASSERT_GT(text.size(), 1000u) << read_text(log);
+      << test::read_text(log);
+  const std::string text = test::read_text(gcode);
+  ASSERT_GT(text.size(), 1000u) << test::read_text(log);
   // With labels on, PrusaSlicer marks each object's extrusions with its name.
   EXPECT_GT(count_of(text, "; printing object left box"), 0u);
   EXPECT_GT(count_of(text, "; printing object right box"), 0u);

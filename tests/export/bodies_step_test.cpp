@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "body_meshes.h"
+#include "export_test_support.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 
@@ -36,25 +37,6 @@ namespace shotpaint {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(SHOTPAINT_TEST_TMP) / ("bodies_step_" + name);
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
-
-std::size_t entry_count(const fs::path& folder) {
-  return static_cast<std::size_t>(
-      std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 double volume_of(const TopoDS_Shape& solid) {
   GProp_GProps props;
@@ -122,11 +104,11 @@ class BodiesCad : public ::testing::TestWithParam<BodiesCadFormat> {
 };
 
 TEST_P(BodiesCad, ReadBackKeepsEverySolidWithItsNameColourAndVolume) {
-  const fs::path folder = fresh_folder("roundtrip" + extension());
+  const fs::path folder = test::fresh_folder("bodies_step_roundtrip" + extension());
   const fs::path path = folder / ("bodies" + extension());
   const Bodies bodies = three_bodies();
   write_bodies_cad(path, bodies.part, options());
-  EXPECT_EQ(entry_count(folder), 1u);
+  EXPECT_EQ(test::entry_count(folder), 1u);
 
   const BrepPart back = read_brep_part(path);
   ASSERT_EQ(back.solid_count(), bodies.expected.size());
@@ -140,7 +122,7 @@ TEST_P(BodiesCad, ReadBackKeepsEverySolidWithItsNameColourAndVolume) {
 }
 
 TEST_P(BodiesCad, WritesNothingToStdout) {
-  const fs::path path = fresh_folder("quiet" + extension()) / ("q" + extension());
+  const fs::path path = test::fresh_folder("bodies_step_quiet" + extension()) / ("q" + extension());
   const Bodies bodies = three_bodies();
   ::testing::internal::CaptureStdout();
   write_bodies_cad(path, bodies.part, options());
@@ -150,17 +132,17 @@ TEST_P(BodiesCad, WritesNothingToStdout) {
 }
 
 TEST_P(BodiesCad, PartWithoutSolidIsInvalidInputAndWritesNothing) {
-  const fs::path folder = fresh_folder("nosolid" + extension());
+  const fs::path folder = test::fresh_folder("bodies_step_nosolid" + extension());
   const TopExp_Explorer face(BRepPrimAPI_MakeBox(1.0, 1.0, 1.0).Shape(), TopAbs_FACE);
   EXPECT_THROW(write_bodies_cad(folder / ("f" + extension()), make_part(face.Current()), options()),
                InvalidInputError);
   EXPECT_THROW(write_bodies_cad(folder / ("e" + extension()), BrepPart(), options()),
                InvalidInputError);
-  EXPECT_EQ(entry_count(folder), 0u);
+  EXPECT_EQ(test::entry_count(folder), 0u);
 }
 
 TEST_P(BodiesCad, UnwritableTargetsAreIoErrorsAndLeaveNothing) {
-  const fs::path folder = fresh_folder("unwritable" + extension());
+  const fs::path folder = test::fresh_folder("bodies_step_unwritable" + extension());
   const Bodies bodies = three_bodies();
   EXPECT_THROW(write_bodies_cad(folder / "missing" / ("b" + extension()), bodies.part, options()),
                IoError);
@@ -170,11 +152,11 @@ TEST_P(BodiesCad, UnwritableTargetsAreIoErrorsAndLeaveNothing) {
   fs::create_directories(taken / "inner");
   EXPECT_THROW(write_bodies_cad(taken, bodies.part, options()), IoError);
   EXPECT_TRUE(fs::is_directory(taken / "inner"));
-  EXPECT_EQ(entry_count(folder), 1u);  // only the folder in the way
+  EXPECT_EQ(test::entry_count(folder), 1u);  // only the folder in the way
 }
 
 TEST_P(BodiesCad, BadColourIsInvalidInputNamingTheBody) {
-  const fs::path folder = fresh_folder("badcolour" + extension());
+  const fs::path folder = test::fresh_folder("bodies_step_badcolour" + extension());
   std::vector<BrepBodyInfo> infos(2);
   infos[1].name = "grip";
   infos[1].colour = Rgb{0.5, 1.5, 0.0};
@@ -187,7 +169,7 @@ TEST_P(BodiesCad, BadColourIsInvalidInputNamingTheBody) {
   } catch (const InvalidInputError& e) {
     EXPECT_NE(std::string(e.what()).find("body 2 (grip)"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(entry_count(folder), 0u);
+  EXPECT_EQ(test::entry_count(folder), 0u);
 }
 
 // The translators' settings are process-wide: ours must not leak into the
@@ -197,14 +179,15 @@ TEST_P(BodiesCad, UsesItsOwnTranslatorSettingsAndRestoresTheCallers) {
   const int iges_mode = Interface_Static::IVal("write.iges.brep.mode");
   ASSERT_TRUE(Interface_Static::SetCVal("write.step.schema", "AP203"));
   ASSERT_TRUE(Interface_Static::SetIVal("write.iges.brep.mode", 0));
-  const fs::path path = fresh_folder("settings" + extension()) / ("s" + extension());
+  const fs::path path =
+      test::fresh_folder("bodies_step_settings" + extension()) / ("s" + extension());
   write_bodies_cad(path, three_bodies().part, options());
   EXPECT_STREQ(Interface_Static::CVal("write.step.schema"), "AP203");
   EXPECT_EQ(Interface_Static::IVal("write.iges.brep.mode"), 0);
   Interface_Static::SetCVal("write.step.schema", schema.c_str());
   Interface_Static::SetIVal("write.iges.brep.mode", iges_mode);
   if (GetParam() == BodiesCadFormat::kStep) {
-    EXPECT_NE(read_text(path).find("AUTOMOTIVE_DESIGN"), std::string::npos);
+    EXPECT_NE(test::read_text(path).find("AUTOMOTIVE_DESIGN"), std::string::npos);
   }
   EXPECT_EQ(read_brep_part(path).solid_count(), 3u);  // solids, not loose faces
 }
@@ -322,10 +305,10 @@ void expect_same_colours(std::vector<Rgb> got, const std::vector<Expected>& bodi
 }
 
 TEST(BodiesCadStep, IsAp214WithEachMaterialNameOnItsOwnProduct) {
-  const fs::path path = fresh_folder("materials") / "bodies.step";
+  const fs::path path = test::fresh_folder("bodies_step_materials") / "bodies.step";
   const Bodies bodies = three_bodies();
   write_bodies_cad(path, bodies.part);
-  const std::string text = read_text(path);
+  const std::string text = test::read_text(path);
   EXPECT_NE(text.find("FILE_SCHEMA(('AUTOMOTIVE_DESIGN"), std::string::npos);
   const auto entities = step_entities(text);
   const std::map<std::string, std::string> want = {
@@ -337,7 +320,7 @@ TEST(BodiesCadStep, IsAp214WithEachMaterialNameOnItsOwnProduct) {
 }
 
 TEST(BodiesCadStep, UnnamedBodiesGetNumberedNamesAndBodiesWithoutMaterialNone) {
-  const fs::path path = fresh_folder("unnamed") / "bodies.step";
+  const fs::path path = test::fresh_folder("bodies_step_unnamed") / "bodies.step";
   std::vector<BrepBodyInfo> infos(2);
   infos[1].name = "grip";
   infos[1].material = MaterialInfo{3, "TPE", {1, 2, 3}};
@@ -350,36 +333,14 @@ TEST(BodiesCadStep, UnnamedBodiesGetNumberedNamesAndBodiesWithoutMaterialNone) {
   EXPECT_FALSE(back.bodies()[0].colour.has_value());
   EXPECT_EQ(back.bodies()[1].name, "grip");
   const std::map<std::string, std::string> want = {{"grip", "TPE"}};
-  EXPECT_EQ(step_materials(step_entities(read_text(path))), want);
+  EXPECT_EQ(step_materials(step_entities(test::read_text(path))), want);
 }
 
 TEST(BodiesCadIges, ColourDefinitionsCarryTheDisplayColours) {
-  const fs::path path = fresh_folder("iges_colours") / "bodies.igs";
+  const fs::path path = test::fresh_folder("bodies_step_iges_colours") / "bodies.igs";
   const Bodies bodies = three_bodies();
   write_bodies_cad(path, bodies.part, BodiesCadOptions{BodiesCadFormat::kIges});
-  expect_same_colours(iges_colours(read_text(path)), bodies.expected);
-}
-
-// Closed and consistently oriented: every directed edge once, its reverse once.
-std::size_t unpaired_edges(const TriangleMesh& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Tri& t : m.triangles) {
-    for (int j = 0; j < 3; ++j) ++directed[{t[j], t[(j + 1) % 3]}];
-  }
-  std::size_t bad = 0;
-  for (const auto& [e, n] : directed) {
-    const auto back = directed.find({e.second, e.first});
-    if (n != 1 || back == directed.end() || back->second != 1) ++bad;
-  }
-  return bad;
-}
-
-double signed_volume(const TriangleMesh& m) {
-  double v = 0.0;
-  for (const Tri& t : m.triangles) {
-    v += m.positions[t[0]].dot(m.positions[t[1]].cross(m.positions[t[2]])) / 6.0;
-  }
-  return v;
+  expect_same_colours(iges_colours(test::read_text(path)), bodies.expected);
 }
 
 TEST(BodyMeshes, TwoTouchingBoxesGiveTwoClosedMeshesWithTheirExactVolumes) {
@@ -398,8 +359,9 @@ TEST(BodyMeshes, TwoTouchingBoxesGiveTwoClosedMeshesWithTheirExactVolumes) {
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(meshes[i].name, infos[i].name);
     EXPECT_GE(meshes[i].mesh.triangles.size(), 12u);
-    EXPECT_EQ(unpaired_edges(meshes[i].mesh), 0u) << meshes[i].name;
-    EXPECT_NEAR(signed_volume(meshes[i].mesh), volumes[i], 1e-9 * volumes[i]) << meshes[i].name;
+    EXPECT_EQ(test::unpaired_edges(meshes[i].mesh), 0u) << meshes[i].name;
+    EXPECT_NEAR(test::signed_volume(meshes[i].mesh), volumes[i], 1e-9 * volumes[i])
+        << meshes[i].name;
   }
   EXPECT_EQ(meshes[0].material.id, 0);
   EXPECT_EQ(meshes[0].material.name, MaterialTable().at(0).name);
@@ -420,8 +382,9 @@ TEST(BodyMeshes, CurvedBodiesFollowTheDeflection) {
   ASSERT_EQ(b.size(), 1u);
   EXPECT_GT(b[0].mesh.triangles.size(), 4 * a[0].mesh.triangles.size());
   const double exact = std::numbers::pi * 25.0 * 10.0;
-  EXPECT_LT(std::abs(signed_volume(b[0].mesh) - exact), std::abs(signed_volume(a[0].mesh) - exact));
-  EXPECT_NEAR(signed_volume(b[0].mesh), exact, exact * 2.0 * fine.linear_deflection / 5.0);
+  EXPECT_LT(std::abs(test::signed_volume(b[0].mesh) - exact),
+            std::abs(test::signed_volume(a[0].mesh) - exact));
+  EXPECT_NEAR(test::signed_volume(b[0].mesh), exact, exact * 2.0 * fine.linear_deflection / 5.0);
 }
 
 // The real FreeCAD 0.20.2 (Debian's freecad package) importing what we wrote,
@@ -451,10 +414,10 @@ nlohmann::json import_in_freecad(const fs::path& folder, const fs::path& step, F
   const int status = std::system(command.c_str());
   if (!fs::exists(result)) {
     ADD_FAILURE() << "FreeCAD wrote no report (status " << status << "); its output:\n"
-                  << read_text(log);
+                  << test::read_text(log);
     return nullptr;
   }
-  nlohmann::json report = nlohmann::json::parse(read_text(result));
+  nlohmann::json report = nlohmann::json::parse(test::read_text(result));
   if (report.contains("error")) {
     ADD_FAILURE() << "the FreeCAD script failed:\n" << report["error"].get<std::string>();
     return nullptr;
@@ -500,7 +463,7 @@ class BodiesCadFreeCad : public ::testing::Test {
 };
 
 TEST_F(BodiesCadFreeCad, HeadlessImportGivesEveryBodyAsAValidNamedSolidOfItsVolume) {
-  const fs::path folder = fresh_folder("freecad_headless");
+  const fs::path folder = test::fresh_folder("bodies_step_freecad_headless");
   const Bodies bodies = three_bodies();
   write_bodies_cad(folder / "bodies.step", bodies.part);
   const nlohmann::json report =
@@ -515,7 +478,7 @@ TEST_F(BodiesCadFreeCad, HeadlessImportGivesEveryBodyAsAValidNamedSolidOfItsVolu
 TEST_F(BodiesCadFreeCad, GuiShowsEveryBodyNamedAndInItsColour) {
   require_gui();
   if (IsSkipped()) return;
-  const fs::path folder = fresh_folder("freecad_gui");
+  const fs::path folder = test::fresh_folder("bodies_step_freecad_gui");
   const Bodies bodies = three_bodies();
   write_bodies_cad(folder / "bodies.step", bodies.part);
   const nlohmann::json report =
@@ -542,7 +505,7 @@ TEST_F(BodiesCadFreeCad, GuiShowsEveryBodyNamedAndInItsColour) {
 TEST_F(BodiesCadFreeCad, GuiDefaultMergeKeepsEveryBodyAsAValidSolid) {
   require_gui();
   if (IsSkipped()) return;
-  const fs::path folder = fresh_folder("freecad_merge");
+  const fs::path folder = test::fresh_folder("bodies_step_freecad_merge");
   const Bodies bodies = three_bodies();
   write_bodies_cad(folder / "bodies.step", bodies.part);
   const nlohmann::json report = import_in_freecad(folder, folder / "bodies.step", FreecadRun::kGui);

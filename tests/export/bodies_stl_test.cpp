@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "export_test_support.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/mesh_io.h"
 
@@ -17,40 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(SHOTPAINT_TEST_TMP) / ("bodies_stl_" + name);
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
-
-std::size_t entry_count(const fs::path& folder) {
-  return static_cast<std::size_t>(
-      std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
-}
-
-TriangleMesh make_box(const Vec3& origin, const Vec3& size) {
-  TriangleMesh mesh;
-  for (int k = 0; k < 8; ++k) {
-    mesh.positions.push_back(origin + Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1).cwiseProduct(size));
-  }
-  mesh.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return mesh;
-}
-
-TriangleMesh make_tetrahedron() {
-  TriangleMesh mesh;
-  mesh.positions = {Vec3(0.1, 1.0 / 3.0, -2.0 / 7.0), Vec3(std::sqrt(2.0), 0.2, 0.0),
-                    Vec3(0.3, std::sqrt(3.0), 1e-7), Vec3(0.5, 0.6, std::acos(-1.0))};
-  mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
-  return mesh;
-}
-
 std::vector<MeshBody> two_bodies() {
-  return {MeshBody{"substrate", MaterialInfo{0, "PP", {128, 128, 128}},
-                   make_box(Vec3(-1.5, 2.25, 10.0), Vec3(3.0, 1.0 / 3.0, 0.7))},
-          MeshBody{"TPE grip skin", MaterialInfo{1, "TPE", {32, 96, 192}}, make_tetrahedron()}};
+  return {
+      MeshBody{"substrate", MaterialInfo{0, "PP", {128, 128, 128}},
+               test::make_box(Vec3(-1.5, 2.25, 10.0), Vec3(3.0, 1.0 / 3.0, 0.7))},
+      MeshBody{"TPE grip skin", MaterialInfo{1, "TPE", {32, 96, 192}}, test::make_tetrahedron()}};
 }
 
 // The triangles as corner positions rounded to float, as binary STL stores
@@ -66,13 +38,14 @@ std::vector<std::array<Vec3, 3>> float_corners(const TriangleMesh& mesh) {
 }
 
 TEST(BodiesStl, WritesOneFilePerBodyThatReadsBack) {
-  const fs::path folder = fresh_folder("round_trip") / "new" / "stl";  // created by the call
+  const fs::path folder =
+      test::fresh_folder("bodies_stl_round_trip") / "new" / "stl";  // created by the call
   const std::vector<MeshBody> bodies = two_bodies();
   const std::vector<fs::path> paths = write_bodies_stl(folder, bodies);
   ASSERT_EQ(paths.size(), 2u);
   EXPECT_EQ(paths[0], folder / "0_substrate.stl");
   EXPECT_EQ(paths[1], folder / "1_TPE_grip_skin.stl");
-  EXPECT_EQ(entry_count(folder), 2u);
+  EXPECT_EQ(test::entry_count(folder), 2u);
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     SCOPED_TRACE(bodies[i].name);
     ASSERT_TRUE(fs::is_regular_file(paths[i]));
@@ -90,7 +63,7 @@ TEST(BodiesStl, WritesOneFilePerBodyThatReadsBack) {
 }
 
 TEST(BodiesStl, NamesAreReducedToSafeFileNames) {
-  const fs::path outer = fresh_folder("names");
+  const fs::path outer = test::fresh_folder("bodies_stl_names");
   const fs::path folder = outer / "stl";
   std::vector<MeshBody> bodies(5, two_bodies()[1]);
   bodies[0].name = "TPE grip skin/../x";
@@ -109,12 +82,12 @@ TEST(BodiesStl, NamesAreReducedToSafeFileNames) {
     EXPECT_EQ(p.parent_path(), folder);
     EXPECT_TRUE(fs::is_regular_file(p)) << p;
   }
-  EXPECT_EQ(entry_count(folder), 5u);
-  EXPECT_EQ(entry_count(outer), 1u) << "nothing may land beside the folder";
+  EXPECT_EQ(test::entry_count(folder), 5u);
+  EXPECT_EQ(test::entry_count(outer), 1u) << "nothing may land beside the folder";
 }
 
 TEST(BodiesStl, RefusesEmptyInput) {
-  const fs::path folder = fresh_folder("empty");
+  const fs::path folder = test::fresh_folder("bodies_stl_empty");
   EXPECT_THROW(write_bodies_stl(folder / "out", {}), InvalidInputError);
   std::vector<MeshBody> bodies = two_bodies();
   bodies[1].mesh.triangles.clear();
@@ -126,26 +99,26 @@ TEST(BodiesStl, RefusesEmptyInput) {
               std::string::npos)
         << e.what();
   }
-  EXPECT_EQ(entry_count(folder), 0u) << "not even the folder may be created";
+  EXPECT_EQ(test::entry_count(folder), 0u) << "not even the folder may be created";
 }
 
 TEST(BodiesStl, UnwritableFolderIsAnIoErrorAndLeavesNothing) {
-  const fs::path folder = fresh_folder("unwritable");
+  const fs::path folder = test::fresh_folder("bodies_stl_unwritable");
   const fs::path file = folder / "plain_file";
   std::ofstream(file) << "not a folder";
   EXPECT_THROW(write_bodies_stl(file / "stl", two_bodies()), IoError);
   EXPECT_THROW(write_bodies_stl(file, two_bodies()), IoError);
-  EXPECT_EQ(entry_count(folder), 1u);
+  EXPECT_EQ(test::entry_count(folder), 1u);
   EXPECT_EQ(fs::file_size(file), 12u);
 }
 
 TEST(BodiesStl, FailureHalfwayRemovesTheFilesAlreadyWritten) {
-  const fs::path folder = fresh_folder("halfway");
+  const fs::path folder = test::fresh_folder("bodies_stl_halfway");
   // A non-empty folder where the second file should go: its rename fails.
   fs::create_directories(folder / "out" / "1_TPE_grip_skin.stl" / "inner");
   EXPECT_THROW(write_bodies_stl(folder / "out", two_bodies()), IoError);
   EXPECT_FALSE(fs::exists(folder / "out" / "0_substrate.stl"));
-  EXPECT_EQ(entry_count(folder / "out"), 1u);  // only the obstacle, no temporary
+  EXPECT_EQ(test::entry_count(folder / "out"), 1u);  // only the obstacle, no temporary
 
   // The same when the folders were made by the call: they go too.
   const fs::path deep = folder / "a" / "b";

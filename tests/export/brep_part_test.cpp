@@ -14,6 +14,7 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
 
+#include "export_test_support.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 
@@ -23,22 +24,8 @@ namespace {
 // Parts that Debian ships with OpenCASCADE (package occt-misc).
 const std::filesystem::path kOcctData = "/usr/share/opencascade/data";
 
-std::filesystem::path scratch(const std::string& name) {
-  return std::filesystem::path(SHOTPAINT_TEST_TMP) / name;
-}
-
 void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
-}
-
-template <class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(BrepPart, ReadsARealStepPartAsValidSolids) {
@@ -78,21 +65,22 @@ TEST(BrepPart, VolumeAndBoundsOfABox) {
 }
 
 TEST(BrepPart, BrokenFilesGiveOneClearError) {
-  write_text(scratch("garbage.step"), "this is not ISO-10303-21\n");
-  EXPECT_THROW(read_brep_part(scratch("garbage.step")), ParseError);
-  EXPECT_NE(message_of([] { read_brep_part(scratch("garbage.step")); }).find("garbage.step"),
-            std::string::npos);
+  write_text(test::scratch("garbage.step"), "this is not ISO-10303-21\n");
+  EXPECT_THROW(read_brep_part(test::scratch("garbage.step")), ParseError);
+  EXPECT_NE(
+      test::message_of([] { read_brep_part(test::scratch("garbage.step")); }).find("garbage.step"),
+      std::string::npos);
   // A STEP file cut off half-way.
   std::ifstream in(kOcctData / "step" / "screw.step");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  write_text(scratch("truncated.step"), text.substr(0, text.size() / 3));
-  EXPECT_THROW(read_brep_part(scratch("truncated.step")), ParseError);
-  write_text(scratch("garbage.brep"), "DBRep_DrawableShape\nnonsense\n");
-  EXPECT_THROW(read_brep_part(scratch("garbage.brep")), ParseError);
-  write_text(scratch("garbage.iges"), "not iges at all\n");
-  EXPECT_THROW(read_brep_part(scratch("garbage.iges")), ParseError);
-  EXPECT_THROW(read_brep_part(scratch("missing.step")), IoError);
-  EXPECT_THROW(read_brep_part(scratch("part.dwg")), InvalidInputError);
+  write_text(test::scratch("truncated.step"), text.substr(0, text.size() / 3));
+  EXPECT_THROW(read_brep_part(test::scratch("truncated.step")), ParseError);
+  write_text(test::scratch("garbage.brep"), "DBRep_DrawableShape\nnonsense\n");
+  EXPECT_THROW(read_brep_part(test::scratch("garbage.brep")), ParseError);
+  write_text(test::scratch("garbage.iges"), "not iges at all\n");
+  EXPECT_THROW(read_brep_part(test::scratch("garbage.iges")), ParseError);
+  EXPECT_THROW(read_brep_part(test::scratch("missing.step")), IoError);
+  EXPECT_THROW(read_brep_part(test::scratch("part.dwg")), InvalidInputError);
 }
 
 TEST(BrepPart, ShellsAndOpenSolidsAreRefusedForSplitting) {
@@ -105,13 +93,15 @@ TEST(BrepPart, ShellsAndOpenSolidsAreRefusedForSplitting) {
   for (TopExp_Explorer e(box, TopAbs_FACE); e.More(); e.Next(), ++k) {
     if (k != 5) builder.Add(open, e.Current());
   }
-  const std::string shell = message_of([&] { require_valid_solids(make_part(open), "open.step"); });
+  const std::string shell =
+      test::message_of([&] { require_valid_solids(make_part(open), "open.step"); });
   EXPECT_NE(shell.find("open.step holds no solid"), std::string::npos) << shell;
 
   TopoDS_Solid leaky;
   builder.MakeSolid(leaky);
   builder.Add(leaky, open);
-  const std::string solid = message_of([&] { require_valid_solids(make_part(leaky), "leaky.step"); });
+  const std::string solid =
+      test::message_of([&] { require_valid_solids(make_part(leaky), "leaky.step"); });
   EXPECT_NE(solid.find("not closed"), std::string::npos) << solid;
 
   // A lone face.

@@ -13,34 +13,13 @@
 #include <GProp_GProps.hxx>
 #include <BRepCheck_Analyzer.hxx>
 
+#include "export_test_support.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "toothbrush.h"
 
 namespace shotpaint {
 namespace {
-
-// Closed and consistently oriented: every directed edge once, its reverse once.
-void expect_closed_and_oriented(const TriangleMesh& m) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Tri& t : m.triangles) {
-    for (int j = 0; j < 3; ++j) ++directed[{t[j], t[(j + 1) % 3]}];
-  }
-  std::size_t bad = 0;
-  for (const auto& [e, n] : directed) {
-    const auto back = directed.find({e.second, e.first});
-    if (n != 1 || back == directed.end() || back->second != 1) ++bad;
-  }
-  EXPECT_EQ(bad, 0u);
-}
-
-double signed_volume(const TriangleMesh& m) {
-  double v = 0.0;
-  for (const Tri& t : m.triangles) {
-    v += m.positions[t[0]].dot(m.positions[t[1]].cross(m.positions[t[2]])) / 6.0;
-  }
-  return v;
-}
 
 TEST(BrepTessellation, CylinderIsClosedOutwardAndNearItsVolume) {
   const BrepPart part = make_part(BRepPrimAPI_MakeCylinder(5.0, 20.0).Shape());
@@ -49,11 +28,11 @@ TEST(BrepTessellation, CylinderIsClosedOutwardAndNearItsVolume) {
   const TessellatedPart t = tessellate(part, options);
   ASSERT_EQ(t.face_of.size(), t.mesh.triangles.size());
   ASSERT_EQ(t.corner_uv.size(), t.mesh.triangles.size());
-  expect_closed_and_oriented(t.mesh);
+  EXPECT_EQ(test::unpaired_edges(t.mesh), 0u);  // closed and consistently oriented
   const double exact = M_PI * 25.0 * 20.0;
-  EXPECT_GT(signed_volume(t.mesh), 0.0);  // outward
+  EXPECT_GT(test::signed_volume(t.mesh), 0.0);  // outward
   // Inscribed polygons lose at most the sagitta band: 2 * deflection / r of the area.
-  EXPECT_NEAR(signed_volume(t.mesh), exact, exact * 2.0 * options.linear_deflection / 5.0);
+  EXPECT_NEAR(test::signed_volume(t.mesh), exact, exact * 2.0 * options.linear_deflection / 5.0);
   // Every face is used (side and two caps).
   std::map<std::uint32_t, int> per_face;
   for (std::uint32_t f : t.face_of) ++per_face[f];
@@ -63,7 +42,7 @@ TEST(BrepTessellation, CylinderIsClosedOutwardAndNearItsVolume) {
 TEST(BrepTessellation, FacePointsLieOnTheExactSurface) {
   const BrepPart part = make_part(BRepPrimAPI_MakeSphere(10.0).Shape());
   const TessellatedPart t = tessellate(part);
-  expect_closed_and_oriented(t.mesh);
+  EXPECT_EQ(test::unpaired_edges(t.mesh), 0u);
   double worst_mesh = 0.0, worst_exact = 0.0;
   for (std::uint32_t k = 0; k < t.mesh.triangles.size(); k += 7) {
     const FacePoint p = to_face_point(part, t, k, Vec3(0.2, 0.3, 0.5));
@@ -87,11 +66,11 @@ TEST(BrepTessellation, ToothbrushIsOneClosedSolid) {
   TessellationOptions fine;
   fine.linear_deflection = 0.05;
   const TessellatedPart t = tessellate(brush, fine);
-  expect_closed_and_oriented(t.mesh);
+  EXPECT_EQ(test::unpaired_edges(t.mesh), 0u);
   // An inscribed polygon of sagitta d loses about 4/3 d / r of a section's
   // area; the thinnest sections have r = 3 mm. Measured 2.27% at d = 0.05.
-  EXPECT_LT(signed_volume(t.mesh), brush.volume());
-  EXPECT_NEAR(signed_volume(t.mesh), brush.volume(), 2.0 * 0.05 / 3.0 * brush.volume());
+  EXPECT_LT(test::signed_volume(t.mesh), brush.volume());
+  EXPECT_NEAR(test::signed_volume(t.mesh), brush.volume(), 2.0 * 0.05 / 3.0 * brush.volume());
   EXPECT_THROW(make_toothbrush_part(ToothbrushOptions{-1.0, 1.0}), InvalidInputError);
   EXPECT_THROW(make_toothbrush_part(ToothbrushOptions{190.0, std::nan("")}), InvalidInputError);
 }
@@ -105,7 +84,7 @@ TEST(BrepTessellation, DISABLED_ToothbrushMeshedFinelyKeepsItsVolume) {
   TessellationOptions finer;
   finer.linear_deflection = 0.02;
   const TessellatedPart t = tessellate(brush, finer);
-  EXPECT_NEAR(signed_volume(t.mesh), brush.volume(), 2.0 * 0.02 / 3.0 * brush.volume());
+  EXPECT_NEAR(test::signed_volume(t.mesh), brush.volume(), 2.0 * 0.02 / 3.0 * brush.volume());
 }
 
 TEST(BrepTessellation, BadOptionsAreRefused) {
