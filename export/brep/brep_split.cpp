@@ -133,6 +133,26 @@ struct Pieces {
   std::vector<SkinThickness> thickness;
 };
 
+// Appends a material's solids as bodies named "<base>" or "<base> k".
+void add_bodies(Pieces& out, const std::vector<TopoDS_Shape>& solids, const MaterialTable& materials,
+                Material m, const std::string& base) {
+  for (std::size_t k = 0; k < solids.size(); ++k) {
+    out.solids.push_back(solids[k]);
+    out.info.push_back(info_for(materials, m, numbered(base, k, solids.size())));
+  }
+}
+
+// The substrate's solids go first, as the report and the files list them.
+void put_substrate_first(Pieces& out, const TopoDS_Shape& substrate, const MaterialTable& materials,
+                         const std::string& what) {
+  const std::vector<TopoDS_Shape> rest = solids_of(substrate);
+  if (rest.empty()) throw TopologyError("split: no substrate is left " + what);
+  Pieces first;
+  add_bodies(first, rest, materials, 0, "substrate");
+  out.solids.insert(out.solids.begin(), first.solids.begin(), first.solids.end());
+  out.info.insert(out.info.begin(), first.info.begin(), first.info.end());
+}
+
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
                   const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
                   const BrepSplitOptions& o) {
@@ -192,18 +212,9 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     const std::vector<TopoDS_Shape> patch(faces.begin(), faces.end());
     const ThicknessSamples t = skin_thickness(skin.Shape(), patch, o.thickness);
     out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
-    for (std::size_t k = 0; k < skins.size(); ++k) {
-      out.solids.push_back(skins[k]);
-      out.info.push_back(info_for(materials, m, numbered(materials.at(m).name + " skin", k, skins.size())));
-    }
+    add_bodies(out, skins, materials, m, materials.at(m).name + " skin");
   }
-  const std::vector<TopoDS_Shape> rest = solids_of(substrate);
-  if (rest.empty()) throw TopologyError("split: no substrate is left after the skins");
-  for (std::size_t k = 0; k < rest.size(); ++k) {
-    out.solids.insert(out.solids.begin() + static_cast<long>(k), rest[k]);
-    out.info.insert(out.info.begin() + static_cast<long>(k),
-                    info_for(materials, 0, numbered("substrate", k, rest.size())));
-  }
+  put_substrate_first(out, substrate, materials, "after the skins");
   return out;
 }
 
@@ -314,18 +325,9 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
     if (pieces.empty()) {
       throw TopologyError("split: the sweep of the " + materials.at(m).name + " boundary misses the part");
     }
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      out.solids.push_back(pieces[k]);
-      out.info.push_back(info_for(materials, m, numbered(materials.at(m).name + " (cut)", k, pieces.size())));
-    }
+    add_bodies(out, pieces, materials, m, materials.at(m).name + " (cut)");
   }
-  const std::vector<TopoDS_Shape> rest = solids_of(substrate);
-  if (rest.empty()) throw TopologyError("split: nothing of the part is left outside the cuts");
-  for (std::size_t k = 0; k < rest.size(); ++k) {
-    out.solids.insert(out.solids.begin() + static_cast<long>(k), rest[k]);
-    out.info.insert(out.info.begin() + static_cast<long>(k),
-                    info_for(materials, 0, numbered("substrate", k, rest.size())));
-  }
+  put_substrate_first(out, substrate, materials, "outside the cuts");
   return out;
 }
 

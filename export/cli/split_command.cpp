@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +89,44 @@ nlohmann::json report_json(const BrepSplitResult& result, const nlohmann::json& 
           {"steps", steps}};
 }
 
+// Step names on the terminal, and each step's time for the report.
+class StepClock {
+ public:
+  explicit StepClock(nlohmann::json& steps) : steps_(steps), progress_("split") {}
+  void begin(const std::string& name) {
+    const Clock::time_point now = Clock::now();
+    if (!current_.empty()) {
+      steps_.push_back({{"step", current_},
+                        {"seconds", std::chrono::duration<double>(now - started_).count()}});
+    }
+    current_ = name;
+    started_ = now;
+    if (name.empty()) {
+      progress_.done();
+    } else {
+      progress_.stage(name);
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  nlohmann::json& steps_;
+  Progress progress_;
+  std::string current_;
+  Clock::time_point started_ = Clock::now();
+};
+
+void add_report(StagedOutputs& outputs, const std::string& path,
+                const std::function<nlohmann::json()>& make) {
+  outputs.add("--report", path, [make](const fs::path& p) {
+    write_file_atomically(p, [&](const fs::path& tmp) {
+      std::ofstream out(tmp);
+      out << make().dump(2) << "\n";
+      if (!out) throw IoError(tmp.string() + ": cannot write");
+    });
+  });
+}
+
 // A scanned mesh: the same painting and curves, then the regions are
 // repainted to the curves and split with CGAL. The bodies are meshes, so the
 // output is a 3MF (a STEP of meshes is not written yet).
@@ -108,31 +147,16 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   nlohmann::json steps = nlohmann::json::array();
   outputs.add("-o", a.output, [&](const fs::path& p) { write_bodies_3mf(p, result.bodies); });
   if (!a.report.empty()) {
-    outputs.add("--report", a.report, [&](const fs::path& p) {
-      write_file_atomically(p, [&](const fs::path& tmp) {
-        std::ofstream out(tmp);
-        BrepSplitResult shown;
-        shown.report = result.report;
-        out << report_json(shown, steps).dump(2) << "\n";
-        if (!out) throw IoError(tmp.string() + ": cannot write");
-      });
+    add_report(outputs, a.report, [&] {
+      BrepSplitResult shown;
+      shown.report = result.report;
+      return report_json(shown, steps);
     });
   }
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-  Progress progress("split");
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point started = Clock::now();
-  std::string current;
-  auto begin = [&](const std::string& name) {
-    const Clock::time_point now = Clock::now();
-    if (!current.empty()) {
-      steps.push_back({{"step", current}, {"seconds", std::chrono::duration<double>(now - started).count()}});
-    }
-    current = name;
-    started = now;
-    progress.stage(name);
-  };
+  StepClock clock(steps);
+  auto begin = [&](const std::string& name) { clock.begin(name); };
   begin("reading and painting the mesh");
   LoadedPart painted = load_part(a.paint.empty() ? a.input : a.paint, BrushOptions{});
   if (!a.strokes.empty()) paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
@@ -152,7 +176,6 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   outputs.commit();
   if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, result.bodies);
   begin("");
-  progress.done();
   std::cout << "split " << a.input << " (" << a.mode << ", mesh): " << result.bodies.size()
             << " bodies\n";
   for (const BodyReport& b : result.report.bodies) {
@@ -165,7 +188,6 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
 }
 
 void run_split(const SplitArgs& a) {
-  using Clock = std::chrono::steady_clock;
   // Everything that can be checked before the work is checked first.
   if (a.paint.empty() == a.strokes.empty()) {
     throw InvalidInputError("split: give the painting either as --paint PAINTED.3mf or as --strokes STROKES.jsonl");
@@ -204,30 +226,11 @@ void run_split(const SplitArgs& a) {
   if (!a.three_mf.empty()) {
     outputs.add("--3mf", a.three_mf, [&](const fs::path& p) { write_bodies_3mf(p, meshes); });
   }
-  if (!a.report.empty()) {
-    outputs.add("--report", a.report, [&](const fs::path& p) {
-      write_file_atomically(p, [&](const fs::path& tmp) {
-        std::ofstream out(tmp);
-        out << report_json(result, steps).dump(2) << "\n";
-        if (!out) throw IoError(tmp.string() + ": cannot write");
-      });
-    });
-  }
+  if (!a.report.empty()) add_report(outputs, a.report, [&] { return report_json(result, steps); });
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-
-  Progress progress("split");
-  Clock::time_point started = Clock::now();
-  std::string current;
-  auto begin = [&](const std::string& name) {
-    const Clock::time_point now = Clock::now();
-    if (!current.empty()) {
-      steps.push_back({{"step", current}, {"seconds", std::chrono::duration<double>(now - started).count()}});
-    }
-    current = name;
-    started = now;
-    progress.stage(name);
-  };
+  StepClock clock(steps);
+  auto begin = [&](const std::string& name) { clock.begin(name); };
 
   begin("reading the part");
   const BrepPart part = read_brep_part(a.input);
@@ -260,7 +263,6 @@ void run_split(const SplitArgs& a) {
   outputs.commit();
   if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, meshes);
   begin("");
-  progress.done();
 
   std::cout << "split " << a.input << " (" << a.mode << "): " << result.report.bodies.size()
             << " bodies\n";
