@@ -7,7 +7,9 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <GProp_GProps.hxx>
+#include <IGESControl_Controller.hxx>
 #include <Interface_Static.hxx>
+#include <STEPCAFControl_Controller.hxx>
 #include <TopExp_Explorer.hxx>
 #include <algorithm>
 #include <cmath>
@@ -175,6 +177,11 @@ TEST_P(BodiesCad, BadColourIsInvalidInputNamingTheBody) {
 // The translators' settings are process-wide: ours must not leak into the
 // caller's next export, nor the caller's into our files.
 TEST_P(BodiesCad, UsesItsOwnTranslatorSettingsAndRestoresTheCallers) {
+  // A caller that has used the translators: their settings exist only once
+  // the controllers are initialised (in a fresh process, as ctest runs each
+  // test, they do not yet).
+  STEPCAFControl_Controller::Init();
+  IGESControl_Controller::Init();
   const std::string schema = Interface_Static::CVal("write.step.schema");
   const int iges_mode = Interface_Static::IVal("write.iges.brep.mode");
   ASSERT_TRUE(Interface_Static::SetCVal("write.step.schema", "AP203"));
