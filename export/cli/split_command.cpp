@@ -127,6 +127,26 @@ void add_report(StagedOutputs& outputs, const std::string& path,
   });
 }
 
+// Both routes: paint the loaded part with the strokes (if given), take the
+// material names, filter sharp corners as one undo step, trace and smooth.
+struct TracedPainting {
+  MaterialTable materials;
+  LeafMesh leaves;
+  std::vector<SmoothBoundary> curves;
+};
+TracedPainting paint_and_trace(const SplitArgs& a, LoadedPart& painted, StepClock& clock) {
+  if (!a.strokes.empty()) paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
+  TracedPainting out;
+  out.materials = a.materials.empty() ? painted.materials : read_materials_json(a.materials);
+  painted.mesh->settle();
+  clock.begin("filtering sharp corners");
+  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
+  clock.begin("tracing and smoothing the boundaries");
+  out.leaves = extract_leaf_mesh(painted.mesh->forest());
+  out.curves = smooth_boundaries(out.leaves, painted.mesh->surface());
+  return out;
+}
+
 // A scanned mesh: the same painting and curves, then the regions are
 // repainted to the curves and split with CGAL. The bodies are meshes, so the
 // output is a 3MF (a STEP of meshes is not written yet).
@@ -159,19 +179,11 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   auto begin = [&](const std::string& name) { clock.begin(name); };
   begin("reading and painting the mesh");
   LoadedPart painted = load_part(a.paint.empty() ? a.input : a.paint, BrushOptions{});
-  if (!a.strokes.empty()) paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
-  MaterialTable materials = painted.materials;
-  if (!a.materials.empty()) materials = read_materials_json(a.materials);
-  painted.mesh->settle();
-  begin("filtering sharp corners");
-  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
-  begin("tracing and smoothing the boundaries");
-  const LeafMesh leaves = extract_leaf_mesh(painted.mesh->forest());
-  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.mesh->surface());
+  const TracedPainting traced = paint_and_trace(a, painted, clock);
   begin("repainting to the curves");
-  const LeafMesh repainted = repaint_to_curves(leaves, curves).mesh;
+  const LeafMesh repainted = repaint_to_curves(traced.leaves, traced.curves).mesh;
   begin("splitting with CGAL");
-  result = split_mesh(repainted, curves, materials, options);
+  result = split_mesh(repainted, traced.curves, traced.materials, options);
   begin("writing");
   outputs.commit();
   if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, result.bodies);
@@ -215,7 +227,6 @@ void run_split(const SplitArgs& a) {
 
   StagedOutputs outputs;
   BrepSplitResult result;
-  MaterialTable materials;
   nlohmann::json steps = nlohmann::json::array();
   std::vector<MeshBody> meshes;
   outputs.add("-o", a.output, [&](const fs::path& p) {
@@ -243,18 +254,10 @@ void run_split(const SplitArgs& a) {
     painted = load_part(a.paint, BrushOptions{});
   } else {
     painted.mesh = std::make_unique<PaintedMesh>(mesh.mesh);
-    paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
   }
-  materials = painted.materials;
-  if (!a.materials.empty()) materials = read_materials_json(a.materials);
-  painted.mesh->settle();
-  begin("filtering sharp corners");
-  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
-  begin("tracing and smoothing the boundaries");
-  const LeafMesh leaves = extract_leaf_mesh(painted.mesh->forest());
-  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painted.mesh->surface());
+  const TracedPainting traced = paint_and_trace(a, painted, clock);
   options.on_step = [&](const std::string& name) { begin(name); };
-  result = split_part(part, mesh, leaves, curves, materials, options);
+  result = split_part(part, mesh, traced.leaves, traced.curves, traced.materials, options);
   if (!a.three_mf.empty() || !a.stl_dir.empty()) {
     begin("meshing the bodies");
     meshes = body_meshes(result.bodies, tessellation);
