@@ -3,6 +3,7 @@ add_subdirectory(curves)
 add_subdirectory(bodies)
 add_subdirectory(brep)
 add_subdirectory(mesh_split)
+add_subdirectory(render)
 # File output and the `shotpaint` command line. (B-rep export with OpenCASCADE
 # arrives with the multi-shot molding work; it will live here in its own
 # translation units.)
@@ -18,6 +19,6 @@ add_executable(shotpaint
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves
-  shotpaint_brep shotpaint_bodies shotpaint_mesh_split
+  shotpaint_brep shotpaint_bodies shotpaint_mesh_split shotpaint_render
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shotpaint RUNTIME DESTINATION bin)
