@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -289,19 +290,22 @@ double area_within(const TriangleMesh& m, const Vec3& c, double r, int n) {
   return area;
 }
 
-// A dab on the fine sphere of the accuracy test (BoundaryCurves.DabOnASphere).
-// The tool's region is the mesh within R of the tool's centre, measured
-// numerically on the mesh itself (pieces 1/64 of a triangle's edge, so the
-// reference is good to a few 1e-4). The target, the repainted area
-// within 0.5% of it, is NOT met here: measured -0.19% to -1.00% over these
-// four directions (the curve sits 0.01 to 0.05 d' inside the tool's edge on
-// average). The bound below guards that level; the jagged painting is
-// about 7% off.
+// A dab on the fine sphere of the accuracy test (BoundaryCurves.DabOnASphere),
+// in 24 directions. The tool's region is the mesh within R of the tool's
+// centre, measured numerically on the mesh itself (pieces 1/64 of a
+// triangle's edge, so the reference is good to a few 1e-4). The issue's
+// target, the repainted area within 0.5% of it, is met in most directions
+// but NOT all: the curve dips inside where the staircase runs about a traced
+// edge deep for a stretch (see docs/boundaries.md). The bounds below guard
+// the measured distribution; the jagged painting is about 7% off.
 TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
   const TriangleMesh ball = test::sphere(6);  // 32,768 triangles, radius 1
   const double r = 0.2;
-  for (int k = 0; k < 4; ++k) {
-    const Vec3 dir = Vec3(0.3 + 0.1 * k, -0.5 + 0.05 * k, 0.81 - 0.13 * k).normalized();
+  std::vector<double> errors;
+  for (int k = 0; k < 24; ++k) {
+    const Vec3 dir = k < 4 ? Vec3(0.3 + 0.1 * k, -0.5 + 0.05 * k, 0.81 - 0.13 * k).normalized()
+                           : Vec3(std::sin(1.7 * k), std::cos(2.3 * k), std::sin(0.9 * k + 0.4))
+                                 .normalized();
     const double tool = area_within(ball, dir, r, 64);
     const Painted p = paint(ball, {dab(dir, r, 1)});
     ASSERT_EQ(p.curves.size(), 1u);
@@ -309,11 +313,45 @@ TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
     expect_closed(result.mesh.mesh);
     const double jagged = (painted_area(p.leaves) - tool) / tool;
     const double repainted = (painted_area(result.mesh) - tool) / tool;
-    std::printf("  sphere dab %d: tool %.6f (cap pi R^2 = %.6f), jagged %+.3f%%, repainted %+.3f%%\n",
-                k, tool, M_PI * r * r, 100 * jagged, 100 * repainted);
-    EXPECT_LE(std::abs(repainted), 0.015) << k;
-    EXPECT_GT(std::abs(jagged), 4.0 * std::abs(repainted)) << k;
+    EXPECT_GT(std::abs(jagged), 3.0 * std::abs(repainted)) << k;
+    errors.push_back(std::abs(repainted));
+    std::printf("  sphere dab %d: tool %.6f, jagged %+.3f%%, repainted %+.3f%%\n", k, tool,
+                100 * jagged, 100 * repainted);
   }
+  std::sort(errors.begin(), errors.end());
+  const double median = 0.5 * (errors[11] + errors[12]);
+  const auto within = std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.005; });
+  std::printf("[ measured ] sphere dab, 24 directions: repainted area off by %.3f%% (median), %.3f%% "
+              "(worst); %d of 24 within 0.5%%\n", 100 * median, 100 * errors.back(), int(within));
+  EXPECT_LE(median, 0.004);
+  EXPECT_GE(within, 16);
+  EXPECT_LE(errors.back(), 0.02);
+}
+
+// The plane dab in 24 positions against the grid: the spread that one
+// position (DabOnAPlaneBecomesTheSmoothDisc) does not show.
+TEST(CurveRepaint, DabsOnAPlaneAtManyPositions) {
+  const double r = 1.5;
+  const double disc = M_PI * r * r;
+  std::vector<double> errors;
+  for (int k = 0; k < 24; ++k) {
+    const Vec3 c(4.0 + 0.37 * std::sin(1.3 * k), 4.0 + 0.41 * std::cos(2.1 * k), 0.0);
+    const Painted p = paint(test::flat_grid(8, 8.0), {dab(c, r, 1)});
+    ASSERT_EQ(p.curves.size(), 1u);
+    const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
+    const double jagged = std::abs(painted_area(p.leaves) - disc) / disc;
+    const double repainted = std::abs(painted_area(result.mesh) - disc) / disc;
+    EXPECT_GT(jagged, 3.0 * repainted) << k;
+    errors.push_back(repainted);
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = 0.5 * (errors[11] + errors[12]);
+  const auto within = std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.005; });
+  std::printf("[ measured ] plane dab, 24 positions: repainted area off by %.3f%% (median), %.3f%% "
+              "(worst); %d of 24 within 0.5%%\n", 100 * median, 100 * errors.back(), int(within));
+  EXPECT_LE(median, 0.003);
+  EXPECT_GE(within, 20);
+  EXPECT_LE(errors.back(), 0.015);
 }
 
 // A band painted once round a cylinder: two loops. The repainted band is the
