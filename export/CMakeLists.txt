@@ -16,6 +16,9 @@ add_executable(shotpaint
   cli/boundary_command.cpp
   cli/trim_command.cpp
   cli/split_command.cpp
+  cli/split_steps.cpp
+  cli/toothbrush_demo.cpp
+  cli/demo_pictures.cpp
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves

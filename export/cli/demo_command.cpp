@@ -5,6 +5,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "toothbrush_demo.h"
 #include "shotpaint/geometry/colored_ply.h"
 #include "shotpaint/geometry/default_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -15,9 +16,9 @@
 namespace shotpaint::cli {
 namespace {
 
-// The bundled default: a coarse handle generated in code, painted with an "S"
-// inside one of its big triangles and a grip band (paper, Fig. 8).
-void run_demo(const std::filesystem::path& folder) {
+// The painting-only demo: a coarse handle mesh generated in code, painted
+// with an "S" inside one of its big triangles and a grip band (paper, Fig. 8).
+void run_handle_demo(const std::filesystem::path& folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -66,9 +67,22 @@ void run_demo(const std::filesystem::path& folder) {
 
 void add_demo_command(CLI::App& app) {
   auto folder = std::make_shared<std::string>("shotpaint-demo");
-  CLI::App* cmd = app.add_subcommand("demo", "Paint the bundled example part and write the results");
+  auto handle = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "demo",
+      "The main job: paint the bundled toothbrush's grip, split it for two-shot molding, and "
+      "write STEP, 3MF, STL, a report and pictures");
   cmd->add_option("-o,--output-dir", *folder, "Folder for the results")->capture_default_str();
-  cmd->callback([folder] { run_demo(*folder); });
+  cmd->add_flag("--handle", *handle,
+                "Instead, the painting-only demo on a coarse handle mesh (an S inside one "
+                "triangle, paper Fig. 8)");
+  cmd->callback([folder, handle] {
+    if (*handle) {
+      run_handle_demo(*folder);
+    } else {
+      run_toothbrush_demo(*folder);
+    }
+  });
 }
 
 }  // namespace shotpaint::cli

@@ -24,9 +24,9 @@
 #include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/boundary_curves.h"
-#include "shotpaint/geometry/corner_filter.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
+#include "split_steps.h"
 #include "staged_outputs.h"
 
 namespace shotpaint::cli {
@@ -69,81 +69,17 @@ BodiesCadFormat cad_format(const fs::path& p) {
   throw InvalidInputError("-o " + p.string() + ": the bodies are written as .step/.stp or .iges/.igs");
 }
 
-nlohmann::json report_json(const BrepSplitResult& result, const nlohmann::json& steps) {
-  const SplitReport& r = result.report;
-  nlohmann::json bodies = nlohmann::json::array();
-  for (const BodyReport& b : r.bodies) {
-    bodies.push_back({{"name", b.name}, {"material", b.material}, {"material_id", b.material_id},
-                      {"volume", b.volume}, {"valid", b.valid}, {"closed", b.closed}});
-  }
-  nlohmann::json thickness = nlohmann::json::array();
-  for (const SkinThickness& t : result.skin_thickness) {
-    thickness.push_back({{"material", t.material}, {"samples", t.samples}, {"min", t.min},
-                         {"median", t.median}, {"max", t.max}});
-  }
-  return {{"bodies", bodies},
-          {"skin_thickness", thickness},
-          {"input_volume", r.input_volume},
-          {"volume_sum_error", r.volume_sum_error},
-          {"overlap_volume", r.overlap_volume},
-          {"steps", steps}};
-}
-
-// Step names on the terminal, and each step's time for the report.
-class StepClock {
- public:
-  explicit StepClock(nlohmann::json& steps) : steps_(steps), progress_("split") {}
-  void begin(const std::string& name) {
-    const Clock::time_point now = Clock::now();
-    if (!current_.empty()) {
-      steps_.push_back({{"step", current_},
-                        {"seconds", std::chrono::duration<double>(now - started_).count()}});
-    }
-    current_ = name;
-    started_ = now;
-    if (name.empty()) {
-      progress_.done();
-    } else {
-      progress_.stage(name);
-    }
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  nlohmann::json& steps_;
-  Progress progress_;
-  std::string current_;
-  Clock::time_point started_ = Clock::now();
-};
-
-void add_report(StagedOutputs& outputs, const std::string& path,
-                const std::function<nlohmann::json()>& make) {
-  outputs.add("--report", path, [make](const fs::path& p) {
-    write_file_atomically(p, [&](const fs::path& tmp) {
-      std::ofstream out(tmp);
-      out << make().dump(2) << "\n";
-      if (!out) throw IoError(tmp.string() + ": cannot write");
-    });
-  });
-}
-
 // Both routes: paint the loaded part with the strokes (if given), take the
-// material names, filter sharp corners as one undo step, trace and smooth.
-struct TracedPainting {
+// material names, filter, trace and smooth.
+struct Painting {
   MaterialTable materials;
-  LeafMesh leaves;
-  std::vector<SmoothBoundary> curves;
+  TracedPainting traced;
 };
-TracedPainting paint_and_trace(const SplitArgs& a, LoadedPart& painted, StepClock& clock) {
+Painting paint_and_trace(const SplitArgs& a, LoadedPart& painted, StepClock& clock) {
   if (!a.strokes.empty()) paint_session(*painted.mesh, read_strokes_jsonl(a.strokes), a.strokes);
-  TracedPainting out;
+  Painting out;
   out.materials = a.materials.empty() ? painted.materials : read_materials_json(a.materials);
-  painted.mesh->settle();
-  clock.begin("filtering sharp corners");
-  painted.mesh->edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
-  clock.begin("tracing and smoothing the boundaries");
-  out.leaves = extract_leaf_mesh(painted.mesh->forest());
-  out.curves = smooth_boundaries(out.leaves, painted.mesh->surface());
+  out.traced = filter_and_trace(*painted.mesh, clock);
   return out;
 }
 
@@ -167,23 +103,20 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   nlohmann::json steps = nlohmann::json::array();
   outputs.add("-o", a.output, [&](const fs::path& p) { write_bodies_3mf(p, result.bodies); });
   if (!a.report.empty()) {
-    add_report(outputs, a.report, [&] {
-      BrepSplitResult shown;
-      shown.report = result.report;
-      return report_json(shown, steps);
-    });
+    add_report(outputs, a.report, [&] { return report_json(result.report, {}, steps); });
   }
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-  StepClock clock(steps);
+  StepClock clock(steps, "split");
   auto begin = [&](const std::string& name) { clock.begin(name); };
   begin("reading and painting the mesh");
   LoadedPart painted = load_part(a.paint.empty() ? a.input : a.paint, BrushOptions{});
-  const TracedPainting traced = paint_and_trace(a, painted, clock);
+  const Painting painting = paint_and_trace(a, painted, clock);
+  const TracedPainting& traced = painting.traced;
   begin("repainting to the curves");
   const LeafMesh repainted = repaint_to_curves(traced.leaves, traced.curves).mesh;
   begin("splitting with CGAL");
-  result = split_mesh(repainted, traced.curves, traced.materials, options);
+  result = split_mesh(repainted, traced.curves, painting.materials, options);
   begin("writing");
   outputs.commit();
   if (!a.stl_dir.empty()) write_bodies_stl(a.stl_dir, result.bodies);
@@ -237,10 +170,13 @@ void run_split(const SplitArgs& a) {
   if (!a.three_mf.empty()) {
     outputs.add("--3mf", a.three_mf, [&](const fs::path& p) { write_bodies_3mf(p, meshes); });
   }
-  if (!a.report.empty()) add_report(outputs, a.report, [&] { return report_json(result, steps); });
+  if (!a.report.empty()) {
+    add_report(outputs, a.report,
+               [&] { return report_json(result.report, result.skin_thickness, steps); });
+  }
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-  StepClock clock(steps);
+  StepClock clock(steps, "split");
   auto begin = [&](const std::string& name) { clock.begin(name); };
 
   begin("reading the part");
@@ -255,9 +191,10 @@ void run_split(const SplitArgs& a) {
   } else {
     painted.mesh = std::make_unique<PaintedMesh>(mesh.mesh);
   }
-  const TracedPainting traced = paint_and_trace(a, painted, clock);
+  const Painting painting = paint_and_trace(a, painted, clock);
   options.on_step = [&](const std::string& name) { begin(name); };
-  result = split_part(part, mesh, traced.leaves, traced.curves, traced.materials, options);
+  result = split_part(part, mesh, painting.traced.leaves, painting.traced.curves,
+                      painting.materials, options);
   if (!a.three_mf.empty() || !a.stl_dir.empty()) {
     begin("meshing the bodies");
     meshes = body_meshes(result.bodies, tessellation);

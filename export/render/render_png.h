@@ -12,15 +12,16 @@
 
 namespace shotpaint {
 
-using Rgb = std::array<std::uint8_t, 3>;
+// 8-bit sRGB (brep_part.h has its own Rgb, in [0, 1]).
+using Rgb8 = std::array<std::uint8_t, 3>;
 
 // One mesh of a picture: a colour per triangle (face_rgb, same length as
 // mesh.triangles) or, when face_rgb is empty, one colour for all of it.
 // `offset` moves the mesh for an exploded view.
 struct RenderMesh {
   TriangleMesh mesh;
-  Rgb rgb{200, 200, 200};
-  std::vector<Rgb> face_rgb;
+  Rgb8 rgb{200, 200, 200};
+  std::vector<Rgb8> face_rgb;
   Vec3 offset = Vec3::Zero();
 };
 
@@ -30,7 +31,7 @@ struct RenderOptions {
   // which way is up on the picture; the camera frames every mesh.
   Vec3 view_direction = Vec3(-1.0, -1.6, 1.1);
   Vec3 up = Vec3::UnitZ();
-  Rgb background{255, 255, 255};
+  Rgb8 background{255, 255, 255};
   bool antialias = true;
 };
 

@@ -1,6 +1,7 @@
 # Export tests: one GoogleTest executable, one source per export source. The
 # STEP/IGES tests read the files back with OpenCASCADE's own readers.
 find_package(OpenCASCADE REQUIRED)
+find_package(ZLIB REQUIRED)  # render_png_test reads the PNGs back itself
 add_executable(export_tests
   curve_files_test.cpp
   curve_step_test.cpp
@@ -10,12 +11,13 @@ add_executable(export_tests
   bodies_stl_test.cpp
   bodies_step_test.cpp
   brep_split_test.cpp
+  body_checks_test.cpp
   pov_scene_test.cpp
   render_png_test.cpp
 )
 target_include_directories(export_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(export_tests PRIVATE
-  shotpaint_curve_files shotpaint_occt_curves shotpaint_brep shotpaint_bodies shotpaint_render nlohmann_json::nlohmann_json GTest::gtest_main PkgConfig::LIBZIP
+  shotpaint_curve_files shotpaint_occt_curves shotpaint_brep shotpaint_bodies shotpaint_render nlohmann_json::nlohmann_json GTest::gtest_main PkgConfig::LIBZIP ZLIB::ZLIB
   TKernel TKMath TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKPrim TKXSBase TKSTEP TKIGES)
 target_compile_definitions(export_tests PRIVATE
   SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")

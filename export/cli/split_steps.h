@@ -1,0 +1,58 @@
+// Pieces `split` and `demo` share: a clock that names each step as it
+// starts (on the terminal) and keeps its time for the report, the report's
+// JSON, and the steps from a painting to its smooth boundaries.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brep_split.h"
+#include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/leaf_mesh.h"
+#include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/painted_mesh.h"
+#include "staged_outputs.h"
+
+namespace shotpaint::cli {
+
+// begin(name) ends the step before (recording its seconds in `steps`) and
+// starts `name`; begin("") ends the last one. Step names show on stderr when
+// it is a terminal; with `lines`, every finished step is also printed on
+// stdout with its time, for logs.
+class StepClock {
+ public:
+  StepClock(nlohmann::json& steps, std::string command, bool lines = false);
+  void begin(const std::string& name);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  nlohmann::json& steps_;
+  Progress progress_;
+  bool lines_;
+  std::string current_;
+  Clock::time_point started_ = Clock::now();
+};
+
+// The report: every body (name, material, volume, valid, closed), the skin
+// thicknesses measured, the volume checks and the step timings.
+nlohmann::json report_json(const SplitReport& report, const std::vector<SkinThickness>& thickness,
+                           const nlohmann::json& steps);
+
+// Adds the report, made when the outputs are written, to `outputs`.
+void add_report(StagedOutputs& outputs, const std::string& path,
+                const std::function<nlohmann::json()>& make);
+
+struct TracedPainting {
+  LeafMesh leaves;
+  std::vector<SmoothBoundary> curves;
+};
+
+// Filters sharp corners (one undo step on `mesh`), then traces and smooths
+// the boundaries, naming both steps on `clock`.
+TracedPainting filter_and_trace(PaintedMesh& mesh, StepClock& clock);
+
+}  // namespace shotpaint::cli

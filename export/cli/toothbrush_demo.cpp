@@ -1,0 +1,212 @@
+// The main job: the bundled toothbrush (a B-rep made in code) has its grip
+// painted by a bundled stroke session, the boundaries are smoothed onto the
+// part, and it is split into a substrate and one overmold skin per painted
+// material (mesh-painting paper, section 7, Fig. 18). Everything a mold
+// designer would look at is written to one folder.
+#include "toothbrush_demo.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "bodies_3mf.h"
+#include "bodies_stl.h"
+#include "bodies_step.h"
+#include "body_meshes.h"
+#include "brep_split.h"
+#include "cli_support.h"
+#include "demo_pictures.h"
+#include "render_png.h"
+#include "shotpaint/geometry/atomic_file.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/painted_3mf.h"
+#include "split_steps.h"
+#include "toothbrush.h"
+
+namespace shotpaint::cli {
+namespace {
+
+constexpr double kSkinThickness = 1.5;  // mm, the split's default
+
+MaterialTable demo_materials() {
+  MaterialTable m;
+  m.set({0, "PP substrate", {236, 236, 228}});
+  m.set({1, "TPE grip", {32, 96, 192}});
+  m.set({2, "TPE soft-touch", {230, 120, 40}});
+  return m;
+}
+
+// A stroke along the handle's length at the grip, its samples put on the
+// tessellation from straight above (side > 0) or below.
+Stroke grip_stroke(const PaintedMesh& mesh, long id, double side, double half_length,
+                   double radius, Material material) {
+  const double x0 = toothbrush_grip_x();
+  Stroke stroke{id, {}};
+  const int samples = 2 * static_cast<int>(std::ceil(half_length)) + 1;
+  for (int k = 0; k < samples; ++k) {
+    StrokeSample s;
+    s.t = 0.02 * k;
+    const double x = x0 - half_length + 2.0 * half_length * k / (samples - 1);
+    s.position = mesh.surface().closest_point(Vec3(x, 0.0, 40.0 * side)).point;
+    s.radius = radius;
+    s.material = material;
+    stroke.samples.push_back(s);
+  }
+  return stroke;
+}
+
+// The bundled session: a thumb pad along the top of the grip and a finger
+// rest under it.
+std::vector<Stroke> grip_strokes(const PaintedMesh& mesh) {
+  return {grip_stroke(mesh, 0, +1.0, 16.0, 5.0, 1), grip_stroke(mesh, 1, -1.0, 11.0, 4.0, 2)};
+}
+
+void write_materials_json(const fs::path& path, const MaterialTable& materials, Material last) {
+  nlohmann::json list = nlohmann::json::array();
+  for (Material m = 0; m <= last; ++m) {
+    const MaterialInfo& info = materials.at(m);
+    list.push_back({{"id", info.id}, {"name", info.name}, {"color", format_hex_color(info.rgb)}});
+  }
+  write_file_atomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp);
+    out << list.dump(2) << "\n";
+    if (!out) throw IoError(tmp.string() + ": cannot write");
+  });
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  write_file_atomically(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw IoError(tmp.string() + ": cannot write");
+  });
+}
+
+std::string fixed(double v, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+std::string sci(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.2g", v);
+  return buffer;
+}
+
+// The report for people: the checks, the step times and the pictures.
+std::string report_markdown(const BrepSplitResult& r, const nlohmann::json& steps, bool pictures) {
+  std::string md = "# Shotpaint demo: the toothbrush's grip as a two-shot molding\n\n";
+  md += "The bundled toothbrush handle (a B-rep made by Shotpaint, 190 mm) has a thumb pad and a "
+        "finger rest painted on its grip (`grip_strokes.jsonl`). The boundaries were smoothed onto "
+        "the part, and the part was split in skin mode: under each painted region a skin " +
+        fixed(kSkinThickness, 1) + " mm thick, the substrate the rest.\n\n";
+  if (pictures) md += "![painted part](painted.png)\n\n![split bodies, pulled apart](bodies.png)\n\n";
+  md += "## Bodies\n\n| body | material | volume (mm³) | valid | closed |\n|---|---|---|---|---|\n";
+  for (const BodyReport& b : r.report.bodies) {
+    md += "| " + b.name + " | " + b.material + " | " + fixed(b.volume, 3) + " | " +
+          (b.valid ? "yes" : "**no**") + " | " + (b.closed ? "yes" : "**no**") + " |\n";
+  }
+  md += "\n## Checks\n\n";
+  md += "- Part volume " + fixed(r.report.input_volume, 3) + " mm³; the bodies' volumes sum to it "
+        "within " + sci(r.report.volume_sum_error) + " (relative; the target is 1e-6).\n";
+  md += "- Volume the bodies share, pair by pair: " + sci(r.report.overlap_volume) + " mm³.\n";
+  for (const SkinThickness& t : r.skin_thickness) {
+    md += "- " + t.material + " skin thickness, over " + std::to_string(t.samples) +
+          " rays from its outer face: " + fixed(t.min, 4) + " to " + fixed(t.max, 4) +
+          " mm (median " + fixed(t.median, 4) + "; asked " + fixed(kSkinThickness, 1) + ").\n";
+  }
+  md += "\n## Steps\n\n| step | seconds |\n|---|---|\n";
+  double total = 0.0;
+  for (const nlohmann::json& s : steps) {
+    md += "| " + s["step"].get<std::string>() + " | " + fixed(s["seconds"].get<double>(), 2) + " |\n";
+    total += s["seconds"].get<double>();
+  }
+  md += "| **all** | **" + fixed(total, 2) + "** |\n";
+  return md;
+}
+
+}  // namespace
+
+void run_toothbrush_demo(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw IoError(folder.string() + ": cannot create folder: " + ec.message());
+  const fs::path stl_dir = folder / "bodies_stl";
+  const MaterialTable materials = demo_materials();
+  std::cout << "Shotpaint demo: the bundled toothbrush, its grip painted and split for two-shot "
+               "molding\n";
+  nlohmann::json steps = nlohmann::json::array();
+  StepClock clock(steps, "demo", /*lines=*/true);
+
+  clock.begin("making the toothbrush (B-rep)");
+  const BrepPart part = make_toothbrush_part();
+  write_bodies_cad(folder / "toothbrush.step", part);
+  clock.begin("tessellating");
+  const TessellatedPart mesh = tessellate(part);
+  clock.begin("painting the grip");
+  PaintedMesh painted(mesh.mesh);
+  const std::vector<Stroke> strokes = grip_strokes(painted);
+  paint_session(painted, strokes, "the bundled strokes");
+  write_strokes_jsonl(folder / "grip_strokes.jsonl", strokes);
+  write_materials_json(folder / "materials.json", materials, 2);
+  write_painted_3mf(folder / "toothbrush_painted.3mf", painted.forest(), materials);
+  const TracedPainting traced = filter_and_trace(painted, clock);
+
+  BrepSplitOptions options;
+  options.thickness = kSkinThickness;
+  options.on_step = [&](const std::string& name) { clock.begin(name); };
+  const BrepSplitResult result =
+      split_part(part, mesh, traced.leaves, traced.curves, materials, options);
+  clock.begin("meshing the bodies");
+  const std::vector<MeshBody> meshes = body_meshes(result.bodies);
+  clock.begin("writing STEP, 3MF and STL");
+  write_bodies_cad(folder / "toothbrush_bodies.step", result.bodies);
+  write_bodies_3mf(folder / "toothbrush_bodies.3mf", meshes);
+  fs::create_directories(stl_dir, ec);
+  if (ec) throw IoError(stl_dir.string() + ": cannot create folder: " + ec.message());
+  write_bodies_stl(stl_dir, meshes);
+  const bool pictures = renderer_available();
+  if (pictures) {
+    clock.begin("rendering pictures (POV-Ray)");
+    picture_of_painting(traced.leaves, materials, folder / "painted.png");
+    picture_of_bodies(meshes, folder / "bodies.png");
+  }
+  clock.begin("");
+
+  write_text(folder / "report.json",
+             report_json(result.report, result.skin_thickness, steps).dump(2) + "\n");
+  write_text(folder / "report.md", report_markdown(result, steps, pictures));
+
+  std::cout << "\n" << result.report.bodies.size() << " bodies:\n";
+  for (const BodyReport& b : result.report.bodies) {
+    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
+              << " mm3" << (b.valid ? ", valid" : ", INVALID") << (b.closed ? ", closed" : ", OPEN")
+              << "\n";
+  }
+  for (const SkinThickness& t : result.skin_thickness) {
+    std::cout << "  " << t.material << " skin: " << number(t.min) << " to " << number(t.max)
+              << " mm thick over " << t.samples << " rays\n";
+  }
+  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
+            << " (relative); bodies overlap by " << number(result.report.overlap_volume)
+            << " mm3\n";
+  std::cout << "files in " << folder.string() << ":\n"
+            << "  toothbrush.step           the part, as made\n"
+            << "  grip_strokes.jsonl        the stroke session; materials.json its materials\n"
+            << "  toothbrush_painted.3mf    the painted part (opens painted in PrusaSlicer)\n"
+            << "  toothbrush_bodies.step    one named, coloured solid per body (FreeCAD)\n"
+            << "  toothbrush_bodies.3mf     one object per body (PrusaSlicer)\n"
+            << "  bodies_stl/               one STL per body\n"
+            << "  report.md, report.json    the checks and the step times\n";
+  if (pictures) {
+    std::cout << "  painted.png, bodies.png   pictures (POV-Ray)\n";
+  } else {
+    std::cout << "  (no pictures: POV-Ray is not installed; scripts/setup.sh installs it)\n";
+  }
+}
+
+}  // namespace shotpaint::cli
