@@ -40,7 +40,7 @@ gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 # installed) with Debian's Python.
 if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
   add_test(NAME cli_tests
-    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli
+    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli test_demo_cli
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set_tests_properties(cli_tests PROPERTIES
     ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"

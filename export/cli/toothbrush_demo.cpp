@@ -21,6 +21,7 @@
 #include "demo_pictures.h"
 #include "render_png.h"
 #include "shotpaint/geometry/atomic_file.h"
+#include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_3mf.h"
 #include "split_steps.h"
@@ -50,7 +51,11 @@ Stroke grip_stroke(const PaintedMesh& mesh, long id, double side, double half_le
     StrokeSample s;
     s.t = 0.02 * k;
     const double x = x0 - half_length + 2.0 * half_length * k / (samples - 1);
-    s.position = mesh.surface().closest_point(Vec3(x, 0.0, 40.0 * side)).point;
+    // Straight down onto the top (or up onto the bottom): seen from far
+    // away, the closest point slides along the facets; from just above the
+    // surface it stays on the line y = 0.
+    const Vec3 far = mesh.surface().closest_point(Vec3(x, 0.0, 40.0 * side)).point;
+    s.position = mesh.surface().closest_point(Vec3(x, 0.0, far.z() + 0.05 * side)).point;
     s.radius = radius;
     s.material = material;
     stroke.samples.push_back(s);
@@ -172,7 +177,9 @@ void run_toothbrush_demo(const fs::path& folder) {
   const bool pictures = renderer_available();
   if (pictures) {
     clock.begin("rendering pictures (POV-Ray)");
-    picture_of_painting(traced.leaves, materials, folder / "painted.png");
+    // Repainted to the smooth curves: the regions as the split cut them.
+    picture_of_painting(repaint_to_curves(traced.leaves, traced.curves).mesh, materials,
+                        folder / "painted.png");
     picture_of_bodies(meshes, folder / "bodies.png");
   }
   clock.begin("");

@@ -249,7 +249,7 @@ class BoundaryCliTest(PaintedBoxTestCase):
 
     def test_the_bundled_part_has_its_staircase_filtered(self):
         folder = self.path("demo")
-        self.assertEqual(run("demo", "-o", folder).returncode, 0)
+        self.assertEqual(run("demo", "--handle", "-o", folder).returncode, 0)
         painted = os.path.join(folder, "handle_painted.3mf")
         curves, stdout = self.boundary(painted)
         m = SUMMARY_FILTER.search(stdout)

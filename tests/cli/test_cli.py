@@ -137,7 +137,7 @@ class CliTest(unittest.TestCase):
 
     def test_demo_paints_an_s_inside_one_original_triangle(self):
         folder = os.path.join(self.dir, "demo")
-        r = run("demo", "-o", folder)
+        r = run("demo", "--handle", "-o", folder)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("inside 1 original triangle", r.stdout)
         report = self.info(os.path.join(folder, "handle_painted.3mf"))

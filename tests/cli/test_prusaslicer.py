@@ -186,12 +186,12 @@ if __name__ == "__main__":
 @unittest.skipUnless(os.environ.get("SHOTPAINT_BIN"),
                      "SHOTPAINT_BIN is not set (path of the shotpaint command line)")
 class DemoInPrusaSlicer(unittest.TestCase):
-    """The main job's painted handle slices with the S on extruder 2 and the grip on 3."""
+    """The painting demo's handle slices with the S on extruder 2 and the grip on 3."""
 
     def test_demo_slices_with_the_s_on_top_and_the_grip_around(self):
         binary = shlex.split(os.environ["SHOTPAINT_BIN"])
         with tempfile.TemporaryDirectory() as folder:
-            subprocess.run(binary + ["demo", "-o", folder], check=True, capture_output=True,
+            subprocess.run(binary + ["demo", "--handle", "-o", folder], check=True, capture_output=True,
                            timeout=600)
             model = os.path.join(folder, "handle_painted.3mf")
             info = json.loads(subprocess.run(binary + ["info", model, "--json"], check=True,
