@@ -13,7 +13,10 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
           libocct-data-exchange-dev libocct-ocaf-dev libtbb-dev
           # CGAL (header-only, with GMP/MPFR) for splitting scanned meshes.
-          libcgal-dev)
+          libcgal-dev
+          # The main job's pictures are rendered by POV-Ray (run as a program);
+          # the render tests decode PNGs with zlib.
+          povray zlib1g-dev)
 if [ "$profile" = test ]; then
   # PrusaSlicer opens our 3MF and FreeCAD our STEP (its GUI under Xvfb);
   # occt-misc ships the real STEP/IGES/BRep parts the CAD tests read
