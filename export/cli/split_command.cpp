@@ -132,6 +132,21 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
             << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";
 }
 
+// A painting loaded from a file must have been made on this part's
+// tessellation (e.g. a 3MF from `shotpaint paint` on it): its bounding box
+// must be the part's, to the tessellation's deflection.
+void require_same_part(const TriangleMesh& painted, const TessellatedPart& part,
+                       const std::string& paint_path, const std::string& part_path) {
+  const Box3 a = bounding_box(painted), b = bounding_box(part.mesh);
+  const double tolerance = 2.0 * part.linear_deflection + 1e-6 * b.diagonal();
+  if (!((a.min - b.min).cwiseAbs().maxCoeff() <= tolerance &&
+        (a.max - b.max).cwiseAbs().maxCoeff() <= tolerance)) {
+    throw InvalidInputError("--paint " + paint_path + ": the painting lies elsewhere than " +
+                            part_path + " (its bounding box differs by more than " +
+                            number(tolerance) + "); paint a tessellation of this part");
+  }
+}
+
 void run_split(const SplitArgs& a) {
   // Everything that can be checked before the work is checked first.
   if (a.paint.empty() == a.strokes.empty()) {
@@ -188,6 +203,7 @@ void run_split(const SplitArgs& a) {
   LoadedPart painted;
   if (!a.paint.empty()) {
     painted = load_part(a.paint, BrushOptions{});
+    require_same_part(painted.mesh->base(), mesh, a.paint, a.input);
   } else {
     painted.mesh = std::make_unique<PaintedMesh>(mesh.mesh);
   }

@@ -18,7 +18,11 @@ BOX = (80.0, 40.0, 20.0)  # the box's size; its top face is at z = 20
 
 MAKE_BOX = """
 import Part
-Part.makeBox({0}, {1}, {2}).exportStep(r"{3}")
+box = Part.makeBox({0}, {1}, {2})
+box.exportStep(r"{3}/box.step")
+# Not solids: the box's closed shell alone, and a shell with a face missing.
+Part.Shell(box.Faces).exportStep(r"{3}/shell.step")
+Part.Shell(box.Faces[:5]).exportStep(r"{3}/open_shell.step")
 """
 
 
@@ -26,7 +30,7 @@ def make_box_step(folder):
     path = os.path.join(folder, "box.step")
     script = os.path.join(folder, "make_box.py")
     with open(script, "w") as f:
-        f.write(MAKE_BOX.format(*BOX, path))
+        f.write(MAKE_BOX.format(*BOX, folder))
     env = dict(os.environ, HOME=folder)
     subprocess.run([FREECADCMD, script], stdin=subprocess.DEVNULL, capture_output=True, env=env,
                    timeout=300, check=False)
@@ -157,6 +161,45 @@ class SplitCliTest(unittest.TestCase):
         nothing = self.out("nothing.jsonl")
         dab_strokes(nothing, material=0)
         self.expect_refused([self.step, "--strokes", nothing], ["nothing is painted"])
+
+    def test_parts_that_are_not_solids_are_refused(self):
+        for name in ("shell.step", "open_shell.step"):
+            self.assertTrue(os.path.exists(self.out(name)), name)
+            self.expect_refused([self.out(name), "--strokes", self.strokes], [name, "solid"])
+
+    def test_a_region_covering_the_whole_part_is_refused(self):
+        # One big dab on each face's middle: the brush paints what faces it.
+        everything = self.out("everything.jsonl")
+        x, y, z = BOX
+        middles = [(x / 2, y / 2, z), (x / 2, y / 2, 0), (0, y / 2, z / 2), (x, y / 2, z / 2),
+                   (x / 2, 0, z / 2), (x / 2, y, z / 2)]
+        write_strokes(everything, [{"stroke": k, "t": 0.1 * k, "p": list(p), "r": 100.0, "m": 1}
+                                   for k, p in enumerate(middles)])
+        self.expect_refused([self.step, "--strokes", everything], ["whole part"])
+        mesh = self.out("box_everything.stl")
+        write_binary_stl(mesh, box_triangles((0, 0, 0), BOX))
+        self.expect_refused([mesh, "--strokes", everything, "-o", self.out("refused.3mf")],
+                            ["whole"])
+        self.assertFalse(os.path.exists(self.out("refused.3mf")))
+
+    def test_a_painting_made_on_another_part_cannot_be_put_on_this_one(self):
+        # Painted on a box 100 mm away: its curves lie nowhere on this part.
+        other, painted = self.out("other.stl"), self.out("other.3mf")
+        write_binary_stl(other, box_triangles((100, 0, 0), (100 + BOX[0], BOX[1], BOX[2])))
+        strokes = self.out("other.jsonl")
+        write_strokes(strokes, [{"stroke": 0, "t": 0.0, "p": [140.0, 20.0, BOX[2]], "r": 6.0,
+                                 "m": 1}])
+        r = run("paint", other, "--strokes", strokes, "-o", painted)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.expect_refused([self.step, "--paint", painted], ["other.3mf", "lies elsewhere"])
+
+    def test_a_self_intersecting_mesh_is_refused(self):
+        mesh = self.out("two_boxes.stl")
+        write_binary_stl(mesh, box_triangles((0, 0, 0), BOX) +
+                         box_triangles((10, 10, 10), (30, 30, 30)))
+        self.expect_refused([mesh, "--strokes", self.strokes, "-o", self.out("refused.3mf")],
+                            ["self-intersect"])
+        self.assertFalse(os.path.exists(self.out("refused.3mf")))
 
 
 if __name__ == "__main__":
