@@ -71,6 +71,10 @@ struct SceneMesh {
   std::vector<std::uint32_t> face_texture;  // empty: one colour
   std::vector<Rgb8> textures;
   Vec3 translate = Vec3::Zero();
+  // Smooth shading: each face's corner normals, indices into `normals`
+  // (both empty: flat shading).
+  std::vector<Vec3> normals;
+  std::vector<Tri> face_normals;
 };
 
 std::vector<std::vector<Tri>> kept_triangles(const std::vector<RenderMesh>& meshes) {
@@ -151,6 +155,132 @@ std::vector<SceneMesh> scene_meshes(const std::vector<RenderMesh>& meshes) {
   return out;
 }
 
+// The unit normal of each face and its angle at each corner.
+struct FaceShape {
+  std::vector<Vec3> normal;
+  std::vector<std::array<double, 3>> corner_angle;
+};
+
+FaceShape face_shapes(const SceneMesh& mesh) {
+  FaceShape shape;
+  for (const Tri& face : mesh.faces) {
+    const std::array<Vec3, 3> p = {mesh.vertices[face[0]], mesh.vertices[face[1]],
+                                   mesh.vertices[face[2]]};
+    shape.normal.push_back((p[1] - p[0]).cross(p[2] - p[0]).normalized());
+    std::array<double, 3> angle{};
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+      angle[k] = std::atan2(e1.cross(e2).norm(), e1.dot(e2));  // accurate for slivers too
+    }
+    shape.corner_angle.push_back(angle);
+  }
+  return shape;
+}
+
+// The corners (3 * face + k) meeting at each position, as ranges into one
+// list. Corners are grouped by position rather than by vertex: CAD
+// tessellations mesh each B-rep face on its own and repeat the vertices along
+// shared edges, which would otherwise shade as seams across smooth joins.
+struct CornersAround {
+  std::vector<std::uint32_t> group;  // per vertex
+  std::vector<std::uint32_t> start;  // per group, and one past the last
+  std::vector<std::uint32_t> corners;
+};
+
+CornersAround corners_around(const SceneMesh& mesh) {
+  CornersAround around;
+  std::map<std::array<double, 3>, std::uint32_t> group_of;
+  for (const Vec3& v : mesh.vertices) {
+    const auto [it, added] = group_of.emplace(std::array<double, 3>{v.x(), v.y(), v.z()},
+                                              static_cast<std::uint32_t>(group_of.size()));
+    around.group.push_back(it->second);
+  }
+  around.start.assign(group_of.size() + 1, 0);
+  for (const Tri& face : mesh.faces) {
+    for (const std::uint32_t v : face) ++around.start[around.group[v] + 1];
+  }
+  for (std::size_t g = 1; g < around.start.size(); ++g) around.start[g] += around.start[g - 1];
+  std::vector<std::uint32_t> next(around.start.begin(), around.start.end() - 1);
+  around.corners.resize(3 * mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      around.corners[next[around.group[mesh.faces[f][k]]]++] =
+          static_cast<std::uint32_t>(3 * f + k);
+    }
+  }
+  return around;
+}
+
+// The root of `i` in a union-find forest, halving paths on the way.
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Smooth shading that keeps sharp edges. The faces around a position split
+// into sectors at its sharp edges (faces meeting at more than the crease
+// angle); every corner takes the average normal of its sector. Sectors,
+// rather than "the faces within the crease angle of this one", because a
+// coarse tessellation of a round part has fans whose far faces differ by more
+// than the angle while every edge is smooth: picking faces per corner gives
+// neighbouring corners different averages, and each triangle shows as a facet.
+// Weights are the faces' angles at the corner: area weights would let one long
+// thin CAD triangle outweigh its neighbours, and both area and count weights
+// depend on how finely a face happens to be split. Identical normals (as
+// POV-Ray's floats) are written once: a sector costs one normal.
+void add_corner_normals(SceneMesh& mesh, double crease_angle_deg) {
+  const FaceShape shape = face_shapes(mesh);
+  const CornersAround around = corners_around(mesh);
+  const double min_cos = std::cos(crease_angle_deg * std::numbers::pi / 180.0);
+  const auto other_groups = [&](std::uint32_t corner) {
+    const Tri& face = mesh.faces[corner / 3];
+    const std::uint32_t k = corner % 3;
+    return std::array<std::uint32_t, 2>{around.group[face[(k + 1) % 3]],
+                                        around.group[face[(k + 2) % 3]]};
+  };
+  std::map<std::array<float, 3>, std::uint32_t> index_of;
+  mesh.face_normals.resize(mesh.faces.size());
+  std::vector<std::uint32_t> parent;
+  std::vector<Vec3> sum;
+  for (std::size_t g = 0; g + 1 < around.start.size(); ++g) {
+    const std::uint32_t* corners = around.corners.data() + around.start[g];
+    const std::uint32_t count = around.start[g + 1] - around.start[g];
+    parent.resize(count);
+    for (std::uint32_t i = 0; i < count; ++i) parent[i] = i;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const auto edges_i = other_groups(corners[i]);
+      const Vec3& normal_i = shape.normal[corners[i] / 3];
+      for (std::uint32_t j = i + 1; j < count; ++j) {
+        const auto edges_j = other_groups(corners[j]);
+        const bool share_edge = edges_i[0] == edges_j[0] || edges_i[0] == edges_j[1] ||
+                                edges_i[1] == edges_j[0] || edges_i[1] == edges_j[1];
+        if (share_edge && normal_i.dot(shape.normal[corners[j] / 3]) >= min_cos) {
+          parent[find_root(parent, i)] = find_root(parent, j);
+        }
+      }
+    }
+    sum.assign(count, Vec3::Zero());
+    for (std::uint32_t i = 0; i < count; ++i) {
+      sum[find_root(parent, i)] +=
+          shape.corner_angle[corners[i] / 3][corners[i] % 3] * shape.normal[corners[i] / 3];
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const Vec3& own = shape.normal[corners[i] / 3];
+      const Vec3& total = sum[find_root(parent, i)];
+      // A sector can wrap round far enough for its average to face away from
+      // one of its faces; that face would shade inside out, so it keeps its own.
+      const Vec3 normal = total.dot(own) > 0.0 ? Vec3(total.normalized()) : own;
+      const std::array<float, 3> key = {static_cast<float>(normal.x()),
+                                        static_cast<float>(normal.y()),
+                                        static_cast<float>(normal.z())};
+      const auto [it, added] =
+          index_of.emplace(key, static_cast<std::uint32_t>(mesh.normals.size()));
+      if (added) mesh.normals.push_back(normal);
+      mesh.face_normals[corners[i] / 3][corners[i] % 3] = it->second;
+    }
+  }
+}
+
 // A camera basis in our right-handed world: `forward` towards the scene,
 // `right` and `up` as seen on the picture.
 struct CameraFrame {
@@ -217,16 +347,24 @@ void write_camera(std::ostream& out, const CameraFrame& cam, const RenderOptions
 // A key light from above-left of the camera casting the floor shadow, and a
 // weaker shadowless fill from the right so that no side goes black. Parallel
 // lights keep the floor's lighting even, which the shadow catcher relies on.
+// With smooth shading the parts must not shadow themselves: a coarse
+// tessellation blocks the key light where its corner normals say lit (the
+// "shadow terminator"), which draws jagged dark facets along the shadow's
+// edge. Then the parts see a shadowless key, and the shadow-casting one
+// lights only the floor (a light_group; objects outside it still cast
+// shadows into it), so the floor shadow stays.
 void write_lights_and_floor(std::ostream& out, const CameraFrame& cam,
                             const std::vector<Vec3>& points, const RenderOptions& options) {
   const Vec3 back = -cam.forward;
   const Vec3 key = (-0.35 * cam.right + 0.5 * cam.up + 0.8 * back).normalized();
   const Vec3 fill = (0.8 * cam.right + 0.15 * cam.up + 0.6 * back).normalized();
   const double far = 4.0 * (cam.distance + kSceneDiagonal);
-  out << "light_source { " << vec(cam.target + far * key) << " color rgb " << num(kKeyIntensity)
-      << " parallel point_at " << vec(cam.target) << " }\n";
-  out << "light_source { " << vec(cam.target + far * fill) << " color rgb " << num(kFillIntensity)
-      << " parallel point_at " << vec(cam.target) << " shadowless }\n";
+  const auto light = [&](const Vec3& direction, double intensity, bool shadows) {
+    return "light_source { " + vec(cam.target + far * direction) + " color rgb " + num(intensity) +
+           " parallel point_at " + vec(cam.target) + (shadows ? " }\n" : " shadowless }\n");
+  };
+  const bool self_shadows = !(options.crease_angle_deg > 0.0);
+  out << light(key, kKeyIntensity, self_shadows) << light(fill, kFillIntensity, false);
 
   // The floor is a shadow catcher: where lit it has exactly the background's
   // colour (so it cannot be seen), under the parts it is darker. Only when the
@@ -241,15 +379,28 @@ void write_lights_and_floor(std::ostream& out, const CameraFrame& cam,
   const double diffuse = kShadowDepth / (kKeyIntensity * key_cos);
   const double emission = 1.0 - diffuse * (kKeyIntensity * key_cos + kFillIntensity * fill_cos);
   if (emission < 0.0) return;
-  out << "plane { " << vec(up) << ", " << num(height) << "\n  pigment { "
-      << srgb(options.background) << " }\n  finish { ambient 0 emission " << num(emission)
-      << " diffuse " << num(diffuse) << " }\n}\n";
+  const std::string floor = "plane { " + vec(up) + ", " + num(height) + "\n  pigment { " +
+                            srgb(options.background) + " }\n  finish { ambient 0 emission " +
+                            num(emission) + " diffuse " + num(diffuse) + " }\n}\n";
+  if (self_shadows) {
+    out << floor;
+  } else {
+    out << "light_group {\n"
+        << light(key, kKeyIntensity, true) << light(fill, kFillIntensity, false) << floor
+        << "global_lights off\n}\n";
+  }
 }
 
 void write_mesh(std::ostream& out, const SceneMesh& mesh) {
   out << "mesh2 {\n  vertex_vectors { " << mesh.vertices.size();
   for (const Vec3& v : mesh.vertices) out << ",\n    " << vec(v);
   out << "\n  }\n";
+  const bool smooth = !mesh.face_normals.empty();
+  if (smooth) {
+    out << "  normal_vectors { " << mesh.normals.size();
+    for (const Vec3& n : mesh.normals) out << ",\n    " << vec(n);
+    out << "\n  }\n";
+  }
   const bool per_face = !mesh.face_texture.empty();
   if (per_face) {
     out << "  texture_list { " << mesh.textures.size();
@@ -265,6 +416,12 @@ void write_mesh(std::ostream& out, const SceneMesh& mesh) {
     if (per_face) out << "," << mesh.face_texture[f];
   }
   out << "\n  }\n";
+  if (smooth) {
+    out << "  normal_indices { " << mesh.face_normals.size();
+    for (const Tri& t : mesh.face_normals)
+      out << ",\n    <" << t[0] << "," << t[1] << "," << t[2] << ">";
+    out << "\n  }\n";
+  }
   if (!per_face) {
     out << "  texture { pigment { " << srgb(mesh.textures.front())
         << " } finish { Shotpaint_Plastic } }\n";
@@ -276,7 +433,10 @@ void write_mesh(std::ostream& out, const SceneMesh& mesh) {
 
 void write_pov_scene(std::ostream& out, const std::vector<RenderMesh>& meshes,
                      const RenderOptions& options) {
-  const std::vector<SceneMesh> scene = scene_meshes(meshes);
+  std::vector<SceneMesh> scene = scene_meshes(meshes);
+  if (options.crease_angle_deg > 0.0) {
+    for (SceneMesh& mesh : scene) add_corner_normals(mesh, options.crease_angle_deg);
+  }
   std::vector<Vec3> points;
   std::size_t face_count = 0;
   for (const SceneMesh& mesh : scene) {

@@ -11,7 +11,8 @@ namespace shotpaint {
 
 // Writes the scene for `meshes` to `out`. Preconditions: options checked,
 // at least one triangle in all. Degenerate triangles are left out (POV-Ray
-// warns on them).
+// warns on them). With options.crease_angle_deg > 0 each mesh2 carries corner
+// normals (normal_vectors, normal_indices), smooth across flatter edges.
 void write_pov_scene(std::ostream& out, const std::vector<RenderMesh>& meshes,
                      const RenderOptions& options);
 

@@ -50,6 +50,12 @@ void validate(const std::vector<RenderMesh>& meshes, const RenderOptions& option
   if (options.view_direction.normalized().cross(options.up.normalized()).norm() < 1e-6) {
     throw InvalidInputError("RenderOptions.up: parallel to view_direction");
   }
+  if (!std::isfinite(options.crease_angle_deg) || options.crease_angle_deg < 0.0 ||
+      options.crease_angle_deg > 180.0) {
+    throw InvalidInputError(
+        "RenderOptions.crease_angle_deg = " + std::to_string(options.crease_angle_deg) +
+        ": must be 0..180 degrees (0 shades flat)");
+  }
   std::size_t triangles = 0;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const RenderMesh& mesh = meshes[m];

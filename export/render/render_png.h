@@ -33,6 +33,10 @@ struct RenderOptions {
   Vec3 up = Vec3::UnitZ();
   Rgb8 background{255, 255, 255};
   bool antialias = true;
+  // Smooth shading that keeps sharp edges: edges whose triangles meet at more
+  // than this angle (degrees, 0..180) stay sharp, the rest shade smooth, and
+  // the parts then cast shadows on the floor only. 0 shades every triangle flat.
+  double crease_angle_deg = 35.0;
 };
 
 // True when the `povray` program can be found on PATH.

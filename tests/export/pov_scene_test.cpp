@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -78,7 +79,15 @@ struct ParsedMesh {
   std::vector<Rgb8> textures;  // texture_list's colours, or the one pigment
   bool has_texture_list = false;
   Vec3 translate = Vec3::Zero();
+  // Smooth shading; both empty when the mesh has no normal_vectors.
+  std::vector<Vec3> normals;
+  std::vector<Tri> normal_faces;
 };
+
+Tri tri_of(const Vec3& v) {
+  return {static_cast<std::uint32_t>(v.x()), static_cast<std::uint32_t>(v.y()),
+          static_cast<std::uint32_t>(v.z())};
+}
 
 Rgb8 rgb_at(const std::string& text, std::size_t at) {
   const Vec3 c = vector_at(text, at) * 255.0;
@@ -99,9 +108,16 @@ std::vector<ParsedMesh> parse_meshes(const std::string& scene) {
     mesh.vertices = vertices.items;
     const Block faces = read_block(text, "face_indices");
     EXPECT_EQ(faces.declared, static_cast<long>(faces.items.size()));
-    for (const Vec3& f : faces.items) {
-      mesh.faces.push_back({static_cast<std::uint32_t>(f.x()), static_cast<std::uint32_t>(f.y()),
-                            static_cast<std::uint32_t>(f.z())});
+    for (const Vec3& f : faces.items) mesh.faces.push_back(tri_of(f));
+    if (text.find("normal_vectors {") != std::string::npos) {
+      const Block normals = read_block(text, "normal_vectors");
+      EXPECT_EQ(normals.declared, static_cast<long>(normals.items.size()));
+      mesh.normals = normals.items;
+      const Block indices = read_block(text, "normal_indices");
+      EXPECT_EQ(indices.declared, static_cast<long>(indices.items.size()));
+      for (const Vec3& f : indices.items) mesh.normal_faces.push_back(tri_of(f));
+    } else {
+      EXPECT_EQ(text.find("normal_indices"), std::string::npos);
     }
     mesh.face_texture = faces.after;
     mesh.has_texture_list = text.find("texture_list") != std::string::npos;
@@ -190,6 +206,58 @@ std::vector<std::size_t> first(std::size_t n) {
 }
 
 std::vector<std::size_t> all_of(const TriangleMesh& mesh) { return first(mesh.triangles.size()); }
+
+// A UV sphere tessellated the way CAD tessellators do it: the seam column
+// and each pole repeated as separate vertices at the same positions (so
+// shading must join them by position), long thin triangles at the poles.
+TriangleMesh make_cad_sphere(const Vec3& centre, double radius, int segments, int rings) {
+  TriangleMesh mesh;
+  const auto index = [&](int ring, int column) {
+    return static_cast<std::uint32_t>(ring * (segments + 1) + column);
+  };
+  for (int ring = 0; ring <= rings; ++ring) {
+    const double theta = std::numbers::pi * ring / rings;
+    for (int column = 0; column <= segments; ++column) {
+      // The seam's last column repeats the first exactly.
+      const double phi = 2.0 * std::numbers::pi * (column % segments) / segments;
+      const double z = ring == 0 ? 1.0 : ring == rings ? -1.0 : std::cos(theta);
+      const double r = ring == 0 || ring == rings ? 0.0 : std::sin(theta);
+      mesh.positions.push_back(centre + radius * Vec3(r * std::cos(phi), r * std::sin(phi), z));
+    }
+  }
+  for (int ring = 0; ring < rings; ++ring) {
+    for (int column = 0; column < segments; ++column) {
+      const std::uint32_t a = index(ring, column), b = index(ring + 1, column),
+                          c = index(ring + 1, column + 1), d = index(ring, column + 1);
+      // At the poles one of the pair would have no area: a is the top pole, c the bottom one.
+      if (ring > 0) mesh.triangles.push_back({a, b, d});
+      if (ring < rings - 1) mesh.triangles.push_back({d, b, c});
+    }
+  }
+  return mesh;
+}
+
+Vec3 face_normal(const ParsedMesh& mesh, std::size_t f) {
+  const Tri& t = mesh.faces[f];
+  const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+  return (b - a).cross(c - a).normalized();
+}
+
+double degrees_between(const Vec3& u, const Vec3& v) {
+  return std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / std::numbers::pi;
+}
+
+// Every face has corner normals, each a valid index to a unit vector.
+void expect_normals_well_formed(const ParsedMesh& mesh) {
+  ASSERT_FALSE(mesh.normals.empty());
+  ASSERT_EQ(mesh.normal_faces.size(), mesh.faces.size());
+  for (const Tri& t : mesh.normal_faces) {
+    for (const std::uint32_t n : t) {
+      ASSERT_LT(n, mesh.normals.size());
+      EXPECT_NEAR(mesh.normals[n].norm(), 1.0, 1e-7);
+    }
+  }
+}
 
 // ---- Tests -------------------------------------------------------------------
 
@@ -339,6 +407,202 @@ TEST(PovScene, NoTriangleWithAreaIsRefused) {
   out_of_range.mesh.triangles = {{0, 1, 7}};
   const std::string message = test::message_of([&] { scene_text({out_of_range}); });
   EXPECT_NE(message.find("meshes[0].mesh.triangles[0]"), std::string::npos) << message;
+}
+
+TEST(PovScene, CubeCornersKeepTheirFaceNormals) {
+  // All edges are 90 degrees, sharper than the default crease angle.
+  const RenderMesh cube = one_colour(test::make_box(Vec3(1.0, -2.0, 0.5), Vec3(1.0, 2.0, 3.0)));
+  const std::vector<ParsedMesh> meshes = parse_meshes(scene_text({cube}));
+  ASSERT_EQ(meshes.size(), 1u);
+  const ParsedMesh& m = meshes[0];
+  expect_normals_well_formed(m);
+  EXPECT_EQ(m.normal_faces.size(), 12u);
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE((m.normals[m.normal_faces[f][k]] - face_normal(m, f)).norm(), 1e-7)
+          << "face " << f << " corner " << k;
+    }
+  }
+  EXPECT_EQ(m.normals.size(), 6u) << "one normal per side, written once";
+}
+
+TEST(PovScene, FineSphereNormalsAreRadial) {
+  const Vec3 centre(10.0, -4.0, 2.5);
+  const RenderMesh sphere = one_colour(make_cad_sphere(centre, 3.0, 48, 24));
+  const std::vector<ParsedMesh> meshes = parse_meshes(scene_text({sphere}));
+  ASSERT_EQ(meshes.size(), 1u);
+  const ParsedMesh& m = meshes[0];
+  expect_normals_well_formed(m);
+  // The sphere is symmetric, so its box centre (the scene's origin of this
+  // mesh) is its centre; the radial direction is the vertex itself.
+  Vec3 lo = m.vertices[0], hi = m.vertices[0];
+  for (const Vec3& v : m.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Vec3 middle = 0.5 * (lo + hi);
+  double worst_smooth = 0.0, worst_flat = 0.0;
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 radial = (m.vertices[m.faces[f][k]] - middle).normalized();
+      worst_smooth =
+          std::max(worst_smooth, degrees_between(m.normals[m.normal_faces[f][k]], radial));
+      worst_flat = std::max(worst_flat, degrees_between(face_normal(m, f), radial));
+    }
+  }
+  EXPECT_LT(worst_smooth, 1.0);
+  EXPECT_GT(worst_flat, 3.0) << "flat normals would fail the bound above";
+  // Repeated seam and pole vertices share their position's one normal.
+  std::size_t positions = 0;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    bool repeated = false;
+    for (std::size_t w = 0; w < v && !repeated; ++w) repeated = m.vertices[w] == m.vertices[v];
+    if (!repeated) ++positions;
+  }
+  EXPECT_EQ(positions, 48u * 23u + 2u);
+  EXPECT_EQ(m.normals.size(), positions);
+}
+
+// The largest angle between the normals of faces sharing an edge, and between
+// any two faces sharing a position, over the whole parsed mesh.
+struct NormalSpread {
+  double across_edges = 0.0, around_vertices = 0.0;
+};
+NormalSpread normal_spread(const ParsedMesh& m) {
+  NormalSpread spread;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::size_t>> faces_of_edge;
+  std::vector<std::vector<std::size_t>> faces_of_vertex(m.vertices.size());
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = m.faces[f][k], b = m.faces[f][(k + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+      faces_of_vertex[a].push_back(f);
+    }
+  }
+  for (const auto& [edge, faces] : faces_of_edge) {
+    for (const std::size_t g : faces) {
+      spread.across_edges = std::max(spread.across_edges,
+                                     degrees_between(face_normal(m, faces[0]), face_normal(m, g)));
+    }
+  }
+  for (const auto& faces : faces_of_vertex) {
+    for (const std::size_t f : faces) {
+      for (const std::size_t g : faces) {
+        spread.around_vertices =
+            std::max(spread.around_vertices, degrees_between(face_normal(m, f), face_normal(m, g)));
+      }
+    }
+  }
+  return spread;
+}
+
+// A coarse round part: every edge is flatter than the crease angle, yet the
+// faces around a vertex differ by more. It must shade smooth all over, one
+// normal per vertex, not break into facets where far faces of a fan differ.
+TEST(PovScene, CoarseRoundPartShadesSmoothWhereEveryEdgeIsSmooth) {
+  RenderMesh ball = one_colour(make_cad_sphere(Vec3::Zero(), 1.0, 12, 6));
+  // The sphere's seam and poles repeat vertices; weld them here so the
+  // spread below sees every face around a position.
+  TriangleMesh& mesh = ball.mesh;
+  std::map<std::array<double, 3>, std::uint32_t> welded;
+  std::vector<Vec3> positions;
+  for (Tri& t : mesh.triangles) {
+    for (std::uint32_t& v : t) {
+      const Vec3& p = mesh.positions[v];
+      const auto [it, added] = welded.emplace(std::array<double, 3>{p.x(), p.y(), p.z()},
+                                              static_cast<std::uint32_t>(positions.size()));
+      if (added) positions.push_back(p);
+      v = it->second;
+    }
+  }
+  mesh.positions = positions;
+  const ParsedMesh m = parse_meshes(scene_text({ball})).at(0);
+  expect_normals_well_formed(m);
+  const NormalSpread spread = normal_spread(m);
+  ASSERT_LT(spread.across_edges, 35.0);
+  ASSERT_GT(spread.around_vertices, 35.0);
+  EXPECT_EQ(m.normals.size(), m.vertices.size());
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 radial = m.vertices[m.faces[f][k]].normalized();
+      EXPECT_LT(degrees_between(m.normals[m.normal_faces[f][k]], radial), 5.0);
+    }
+  }
+}
+
+// Two triangles folded along their shared edge by 20 degrees.
+TriangleMesh folded_pair() {
+  const double fold = 20.0 * std::numbers::pi / 180.0;
+  TriangleMesh mesh;
+  mesh.positions = {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0.5, 0),
+                    Vec3(std::cos(fold), 0.5, std::sin(fold))};
+  mesh.triangles = {{0, 1, 2}, {1, 0, 3}};
+  return mesh;
+}
+
+TEST(PovScene, CreaseAngleDecidesWhichEdgesShadeSmooth) {
+  const RenderMesh pair = one_colour(folded_pair());
+  const auto shared_edge_spread = [&](double crease_angle_deg) {
+    RenderOptions options;
+    options.crease_angle_deg = crease_angle_deg;
+    const ParsedMesh m = parse_meshes(scene_text({pair}, options)).at(0);
+    expect_normals_well_formed(m);
+    // Corners 0, 1 of face 0 and 1, 0 of face 1 sit on the shared edge.
+    return degrees_between(m.normals[m.normal_faces[0][0]], m.normals[m.normal_faces[1][1]]);
+  };
+  EXPECT_NEAR(shared_edge_spread(15.0), 20.0, 1e-4) << "sharp: each face its own normal";
+  EXPECT_NEAR(shared_edge_spread(35.0), 0.0, 1e-4) << "smooth: one normal on the edge";
+}
+
+TEST(PovScene, ZeroCreaseAngleShadesFlat) {
+  RenderOptions options;
+  options.crease_angle_deg = 0.0;
+  const RenderMesh sphere = one_colour(make_cad_sphere(Vec3::Zero(), 1.0, 16, 8));
+  const std::string scene = scene_text({sphere}, options);
+  EXPECT_EQ(scene.find("normal_vectors"), std::string::npos);
+  EXPECT_EQ(scene.find("normal_indices"), std::string::npos);
+  const std::vector<ParsedMesh> meshes = parse_meshes(scene);
+  ASSERT_EQ(meshes.size(), 1u);
+  EXPECT_EQ(meshes[0].faces.size(), sphere.mesh.triangles.size());
+  EXPECT_TRUE(meshes[0].normals.empty());
+  // The same mesh with the default angle does get them.
+  EXPECT_NE(scene_text({sphere}).find("normal_vectors"), std::string::npos);
+}
+
+// The light_source lines of `text` and whether each casts shadows.
+std::vector<bool> lights_casting_shadows(const std::string& text) {
+  std::vector<bool> shadows;
+  for (std::size_t at = text.find("light_source {"); at != std::string::npos;
+       at = text.find("light_source {", at + 1)) {
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    shadows.push_back(line.find("shadowless") == std::string::npos);
+  }
+  return shadows;
+}
+
+TEST(PovScene, SmoothPartsCastNoShadowOnThemselvesButOnTheFloor) {
+  const std::vector<RenderMesh> input = {one_colour(test::make_box(Vec3::Zero(), Vec3::Ones()))};
+  // Smooth: the parts' lights are shadowless; the one shadowing key light is
+  // in a light_group with the floor, lighting nothing else.
+  const std::string smooth = scene_text(input);
+  const std::size_t group = smooth.find("light_group {");
+  ASSERT_NE(group, std::string::npos);
+  const std::size_t group_end = smooth.find("global_lights off\n}", group);
+  ASSERT_NE(group_end, std::string::npos);
+  const std::string outside = smooth.substr(0, group),
+                    inside = smooth.substr(group, group_end - group);
+  EXPECT_EQ(lights_casting_shadows(outside), (std::vector<bool>{false, false}));
+  EXPECT_EQ(lights_casting_shadows(inside), (std::vector<bool>{true, false}));
+  EXPECT_NE(inside.find("plane {"), std::string::npos);
+  EXPECT_EQ(outside.find("plane {"), std::string::npos);
+  EXPECT_GT(smooth.find("mesh2 {"), group_end) << "the part is outside the group";
+  // Flat: as before, the key light shadows everything, no group.
+  RenderOptions flat;
+  flat.crease_angle_deg = 0.0;
+  const std::string faceted = scene_text(input, flat);
+  EXPECT_EQ(faceted.find("light_group"), std::string::npos);
+  EXPECT_EQ(lights_casting_shadows(faceted), (std::vector<bool>{true, false}));
+  EXPECT_NE(faceted.find("plane {"), std::string::npos);
 }
 
 }  // namespace

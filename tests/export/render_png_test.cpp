@@ -5,6 +5,7 @@
 #include <zlib.h>
 
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -323,6 +324,10 @@ TEST(RenderPng, BadOptionsAndMeshesAreRefusedNamingTheField) {
       {good, with([nan](RenderOptions& o) { o.view_direction.y() = nan; }), "view_direction"},
       {good, with([](RenderOptions& o) { o.up = o.view_direction * -3.0; }), "up"},
       {good, with([](RenderOptions& o) { o.up = Vec3::Zero(); }), "up"},
+      {good, with([](RenderOptions& o) { o.crease_angle_deg = -1.0; }), "crease_angle_deg"},
+      {good, with([](RenderOptions& o) { o.crease_angle_deg = 180.5; }), "crease_angle_deg"},
+      {good, with([nan](RenderOptions& o) { o.crease_angle_deg = nan; }), "crease_angle_deg"},
+      {good, with([](RenderOptions& o) { o.crease_angle_deg = INFINITY; }), "crease_angle_deg"},
       {{}, RenderOptions{}, "meshes"},
       {{no_triangles, no_triangles}, RenderOptions{}, "meshes"},
       {{cube(Vec3::Zero(), kRed), wrong_colours}, RenderOptions{}, "meshes[1].face_rgb"},
@@ -337,6 +342,49 @@ TEST(RenderPng, BadOptionsAndMeshesAreRefusedNamingTheField) {
     EXPECT_FALSE(fs::exists(png)) << c.field;
   }
   EXPECT_EQ(test::entry_count(folder), 0u);
+}
+
+TEST(RenderPng, CreaseAngleBoundsAreAccepted) {
+  REQUIRE_POVRAY();
+  const fs::path folder = test::fresh_folder("render_png_crease");
+  for (const double crease : {0.0, 180.0}) {
+    RenderOptions options;
+    options.width = 32;
+    options.height = 24;
+    options.crease_angle_deg = crease;
+    const fs::path png = folder / ("crease_" + std::to_string(int(crease)) + ".png");
+    render_png({cube(Vec3::Zero(), kRed)}, png, options);
+    EXPECT_TRUE(reddish(read_png(png).at(16, 12))) << crease;
+  }
+}
+
+// Floor pixels darkened by the key light's shadow: grey, darker than the
+// (white) background, not the part's red.
+int floor_shadow_pixels(const Picture& picture) {
+  int count = 0;
+  for (const auto& p : picture.pixels) {
+    const bool grey = std::abs(p[0] - p[1]) <= 3 && std::abs(p[1] - p[2]) <= 3;
+    if (grey && p[0] < 240 && p[0] > 100) ++count;
+  }
+  return count;
+}
+
+TEST(RenderPng, SmoothShadingKeepsTheFloorShadow) {
+  REQUIRE_POVRAY();
+  const fs::path folder = test::fresh_folder("render_png_floor_shadow");
+  std::vector<int> shadow;
+  for (const double crease : {0.0, 35.0}) {
+    RenderOptions options;
+    options.width = 160;
+    options.height = 120;
+    options.antialias = false;
+    options.crease_angle_deg = crease;
+    const fs::path png = folder / ("shadow_" + std::to_string(int(crease)) + ".png");
+    render_png({cube(Vec3::Zero(), kRed)}, png, options);
+    shadow.push_back(floor_shadow_pixels(read_png(png)));
+  }
+  EXPECT_GT(shadow[0], 160 * 120 / 100) << "flat shading shows the floor shadow";
+  EXPECT_NEAR(shadow[1], shadow[0], shadow[0] / 10) << "and smooth shading the same one";
 }
 
 TEST(RenderPng, MissingPovrayIsAnIoErrorNamingIt) {
