@@ -7,6 +7,7 @@
 #include "brep_split.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <string>
@@ -277,6 +278,50 @@ TopoDS_Shape sweep_cutter(const std::vector<Vec3>& points, const Vec3& d, double
   return BRepPrimAPI_MakePrism(face.Face(), sweep).Shape();
 }
 
+// Below this ratio of |sum of normals| to area, a region faces no one way.
+constexpr double kLeastMeanNormal = 0.3;
+// A sweep meeting the surface at the curve more obliquely than this (the
+// cosine between sweep and normal, median over the curve) slides along it.
+constexpr double kLeastSweepCosine = 0.25;
+
+double painted_area(const LeafMesh& painted, Material m) {
+  double area = 0.0;
+  for (std::size_t t = 0; t < painted.mesh.triangles.size(); ++t) {
+    if (painted.materials[t] != m) continue;
+    const Tri& q = painted.mesh.triangles[t];
+    area += 0.5 * (painted.mesh.positions[q[1]] - painted.mesh.positions[q[0]])
+                      .cross(painted.mesh.positions[q[2]] - painted.mesh.positions[q[0]])
+                      .norm();
+  }
+  return area;
+}
+
+// The cutting surface runs along d through the curve: where d lies nearly
+// in the surface there (a band round a handle cut along its axis), it would
+// slide along the part instead of cutting it.
+void require_cut_across(const TriangleBvh& surface, const std::vector<Vec3>& points, const Vec3& d,
+                        const std::string& name) {
+  std::vector<double> cosines;
+  for (const Vec3& x : points) {
+    const SurfaceHit hit = surface.closest_point(x);
+    if (!hit.found()) continue;
+    const TriangleMesh& m = surface.mesh();
+    const Tri& t = m.triangles[hit.triangle];
+    const Vec3 n = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    if (n.norm() > 0.0) cosines.push_back(std::abs(n.normalized().dot(d)));
+  }
+  if (cosines.empty()) return;
+  std::nth_element(cosines.begin(), cosines.begin() + cosines.size() / 2, cosines.end());
+  const double median = cosines[cosines.size() / 2];
+  if (median < kLeastSweepCosine) {
+    char text[64];
+    std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", d.x(), d.y(), d.z());
+    throw InvalidInputError("split: along " + std::string(text) + " the cut through " + name +
+                            " would run along the part's surface, not through it; give a "
+                            "--direction across the region, or use skin mode");
+  }
+}
+
 Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
                  const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
                  const BrepSplitOptions& o) {
@@ -291,10 +336,22 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
       throw InvalidInputError("split: cut-through needs closed boundaries; " + name +
                               " ends where three materials meet");
     }
-    Vec3 d = o.direction.norm() > 0.0 ? o.direction : mean_normal(painted, c.traced.left);
-    if (!(d.norm() > 0.0)) throw InvalidInputError("split: " + name + " has no direction to sweep along");
+    Vec3 d = o.direction;
+    if (!(d.norm() > 0.0)) {
+      // A region wrapping round the part (a band) has normals cancelling out:
+      // its mean normal says nothing about where it faces.
+      const Vec3 sum = mean_normal(painted, c.traced.left);
+      const double area = 2.0 * painted_area(painted, c.traced.left);
+      if (!(sum.norm() > kLeastMeanNormal * area)) {
+        throw InvalidInputError("split: the " + materials.at(c.traced.left).name +
+                                " region wraps round the part, so it faces no one way to cut "
+                                "along; give --direction, or use skin mode");
+      }
+      d = sum;
+    }
     d.normalize();
     const std::vector<Vec3> points = curve_on_part(part, mesh, on_mesh, c, i).points;
+    require_cut_across(on_mesh, points, d, name);
     cutters[c.traced.left].push_back(sweep_cutter(points, d, diagonal, name));
   }
   Pieces out;
@@ -323,7 +380,11 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
       substrate = rest.Shape();
     }
     if (pieces.empty()) {
-      throw TopologyError("split: the sweep of the " + materials.at(m).name + " boundary misses the part");
+      throw TopologyError(
+          "split: the sweep of the " + materials.at(m).name + " boundary misses the part" +
+          (out.solids.empty() ? std::string()
+                              : " (or only what earlier cuts took already: regions on opposite "
+                                "sides cut along one line; use skin mode for them)"));
     }
     add_bodies(out, pieces, materials, m, materials.at(m).name + " (cut)");
   }

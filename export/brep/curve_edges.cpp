@@ -91,15 +91,52 @@ Crossing cross(const BrepPart::Impl& p, const TopTools_IndexedDataMapOfShapeList
   return out;
 }
 
-void check_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y,
-                const std::string& curve_name) {
+// Whether the step from x to y (on one face) jumps across the face's seam:
+// its (u, v) leaps by more than half a period.
+bool crosses_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y) {
+  if (x.face != y.face) return false;
   const Handle(Geom_Surface) s = BRep_Tool::Surface(face_of(p, x.face));
   const bool u_jump = s->IsUPeriodic() && std::abs(y.uv.x() - x.uv.x()) > 0.5 * s->UPeriod();
   const bool v_jump = s->IsVPeriodic() && std::abs(y.uv.y() - x.uv.y()) > 0.5 * s->VPeriod();
-  if (u_jump || v_jump) {
-    throw TopologyError(curve_name + " crosses the seam of face " + std::to_string(x.face) +
-                        ", which splitting does not handle yet");
+  return u_jump || v_jump;
+}
+
+// Where the curve crosses its face's seam between x and y: the point of the
+// seam edge nearest the chord's middle, in (u, v) on the side of x (uv_a)
+// and on the side of y (uv_b). The seam edge has one p-curve per side.
+Crossing cross_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y,
+                    const std::string& curve_name) {
+  const TopoDS_Face& face = face_of(p, x.face);
+  const Vec3 middle = 0.5 * (x.point + y.point);
+  const gp_Pnt m(middle.x(), middle.y(), middle.z());
+  double best = std::numeric_limits<double>::infinity();
+  Crossing out{};
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
+    if (!BRep_Tool::IsClosed(edge, face)) continue;
+    double first = 0.0, last = 0.0;
+    const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
+    if (c.IsNull()) continue;
+    GeomAPI_ProjectPointOnCurve project(m, c, first, last);
+    if (project.NbPoints() == 0 || project.LowerDistance() >= best) continue;
+    best = project.LowerDistance();
+    const double t = project.LowerDistanceParameter();
+    double f1 = 0.0, l1 = 0.0, f2 = 0.0, l2 = 0.0;
+    const gp_Pnt2d one = BRep_Tool::CurveOnSurface(edge, face, f1, l1)->Value(t);
+    const gp_Pnt2d two =
+        BRep_Tool::CurveOnSurface(TopoDS::Edge(edge.Reversed()), face, f2, l2)->Value(t);
+    Vec2 a(one.X(), one.Y()), b(two.X(), two.Y());
+    if ((a - x.uv).norm() + (b - y.uv).norm() > (b - x.uv).norm() + (a - y.uv).norm()) {
+      std::swap(a, b);
+    }
+    const gp_Pnt q = project.NearestPoint();
+    out = {a, b, Vec3(q.X(), q.Y(), q.Z())};
   }
+  if (!std::isfinite(best)) {
+    throw TopologyError(curve_name + " jumps across face " + std::to_string(x.face) +
+                        ", which has no seam edge to cross");
+  }
+  return out;
 }
 
 TopoDS_Edge edge_on_face(const BrepPart::Impl& p, const Run& run, bool periodic, double tolerance,
@@ -175,11 +212,15 @@ CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, con
   TopExp::MapShapesAndAncestors(p.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
   const bool closed = curve.traced.closed;
   const std::size_t n = mapped.size();
-  // A closed curve starts right after a change of face, so no run wraps round.
+  // A closed curve starts right after a change of face (or a crossing of a
+  // seam), so no run wraps round.
+  const auto breaks = [&](const Mapped& x, const Mapped& y) {
+    return x.face != y.face || crosses_seam(p, x, y);
+  };
   std::size_t start = 0;
   if (closed) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (mapped[i].face != mapped[(i + 1) % n].face) {
+      if (breaks(mapped[i], mapped[(i + 1) % n])) {
         start = (i + 1) % n;
         break;
       }
@@ -193,13 +234,13 @@ CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, con
     for (std::size_t k = 0; k < steps; ++k) {
       const Mapped& x = mapped[(start + k) % n];
       const Mapped& y = mapped[(start + k + 1) % n];
-      if (x.face == y.face) {
-        check_seam(p, x, y, name);
+      if (!breaks(x, y)) {
         run.uv.push_back(y.uv);
         run.points.push_back(y.point);
         continue;
       }
-      const Crossing c = cross(p, edge_faces, x, y, name);
+      const Crossing c =
+          x.face == y.face ? cross_seam(p, x, y, name) : cross(p, edge_faces, x, y, name);
       run.uv.push_back(c.uv_a);
       run.points.push_back(c.point);
       runs.push_back(std::move(run));

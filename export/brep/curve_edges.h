@@ -24,9 +24,10 @@ struct CurveOnPart {
 // `mesh.mesh`) onto its B-rep face, cuts the curve where it passes from one
 // face to a neighbour (at the shared edge, through its p-curves), and
 // interpolates each run as a 2D B-spline in the face's (u, v): the edges lie
-// on the surfaces exactly. Throws TopologyError naming the curve and the
-// faces when it passes between faces that share no edge, or across a
-// periodic face's seam.
+// on the surfaces exactly. A curve crossing a periodic face's seam is cut
+// there the same way (the seam edge's two p-curves). Throws TopologyError
+// naming the curve and the faces when it passes between faces that share no
+// edge.
 CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
                           const SmoothBoundary& curve, std::size_t index);
 

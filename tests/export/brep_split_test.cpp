@@ -91,6 +91,66 @@ TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
   EXPECT_NEAR(t.max, options.thickness, 0.01 * options.thickness);
 }
 
+// A band painted round the grip: a ring of samples round the handle's
+// cross-section, each one painting what faces it. Its two boundary loops
+// cross the side face's seam (the loft's sections start on +y).
+PaintedBrush paint_ring(double radius) {
+  PaintedBrush b;
+  b.mesh = tessellate(b.part);
+  PaintedMesh painted(b.mesh.mesh);
+  Stroke ring{0, {}};
+  for (int k = 0; k <= 72; ++k) {
+    const double a = 2.0 * M_PI * k / 72.0;
+    StrokeSample s;
+    const Vec3 near(55.0, 9.0 * std::cos(a), 1.6 + 6.6 * std::sin(a));
+    s.position = painted.surface().closest_point(near).point;
+    s.radius = radius;
+    s.material = 1;
+    ring.samples.push_back(s);
+  }
+  painted.paint_stroke(ring);
+  b.leaves = extract_leaf_mesh(painted.forest());
+  b.curves = smooth_boundaries(b.leaves, painted.surface());
+  b.painted_area = test::painted_area(b.leaves, 1);
+  return b;
+}
+
+TEST(BrepSplit, SkinUnderABandRoundTheGripCrossesTheSeam) {
+  const PaintedBrush b = paint_ring(4.0);
+  ASSERT_EQ(b.curves.size(), 2u);  // the band's two edges, each a loop round the handle
+  MaterialTable materials;
+  BrepSplitOptions options;
+  options.thickness = 1.0;
+  const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+  ASSERT_EQ(r.report.bodies.size(), 2u);
+  expect_sound(r, b.part.volume());
+  // A band on a convex handle: its inner side is shorter, so the skin is a
+  // little less than area x t.
+  const double skin = r.report.bodies[1].volume;
+  std::printf("  band area %.2f mm2, skin volume %.2f mm3\n", b.painted_area, skin);
+  EXPECT_LT(skin, 1.0 * b.painted_area * options.thickness);
+  EXPECT_GT(skin, 0.8 * b.painted_area * options.thickness);
+  ASSERT_EQ(r.skin_thickness.size(), 1u);
+  EXPECT_GT(r.skin_thickness[0].samples, 20u);
+  EXPECT_NEAR(r.skin_thickness[0].median, options.thickness, 0.01 * options.thickness);
+}
+
+TEST(BrepSplit, ABandCannotBeCutThrough) {
+  const PaintedBrush b = paint_ring(4.0);
+  MaterialTable materials;
+  BrepSplitOptions options;
+  options.mode = SplitMode::kCut;
+  // No direction: the band's normals cancel out.
+  EXPECT_NE(test::message_of([&] { split_part(b.part, b.mesh, b.leaves, b.curves, materials, options); })
+                .find("wraps round the part"),
+            std::string::npos);
+  // Along the handle's axis the cut would slide along the surface.
+  options.direction = Vec3::UnitX();
+  EXPECT_NE(test::message_of([&] { split_part(b.part, b.mesh, b.leaves, b.curves, materials, options); })
+                .find("would run along the part's surface"),
+            std::string::npos);
+}
+
 TEST(BrepSplit, CutThroughAlongTheVertical) {
   const PaintedBrush b = paint_brush(4.0);
   ASSERT_EQ(b.curves.size(), 1u);
