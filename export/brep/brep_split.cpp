@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 
+#include <BRepAlgoAPI_BuilderAlgo.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Splitter.hxx>
@@ -23,7 +24,9 @@
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
+#include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <TopoDS_Compound.hxx>
 #include <GeomAPI_Interpolate.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
@@ -185,8 +188,8 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   }
   if (patches.empty()) throw TopologyError("split: no face of the part came out painted");
 
-  Pieces out;
-  TopoDS_Shape substrate = split;
+  std::vector<Material> order;
+  std::vector<TopoDS_Shape> tools_of;
   for (const auto& [m, faces] : patches) {
     step(o, "thickening the " + materials.at(m).name + " skin");
     BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
@@ -199,23 +202,76 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
       throw TopologyError("split: thickening the " + materials.at(m).name + " region by " +
                           std::to_string(o.thickness) + " failed");
     }
-    const TopoDS_Shape tool = thick.Shape();
-    step(o, "cutting the " + materials.at(m).name + " skin out of the part");
-    BRepAlgoAPI_Common skin(split, tool);
-    BRepAlgoAPI_Cut rest(substrate, tool);
-    if (skin.HasErrors() || rest.HasErrors()) {
-      throw TopologyError("split: the Boolean for the " + materials.at(m).name + " skin failed");
-    }
-    substrate = rest.Shape();
-    const std::vector<TopoDS_Shape> skins = solids_of(skin.Shape());
-    if (skins.empty()) throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
-    step(o, "measuring the " + materials.at(m).name + " skin's thickness");
-    const std::vector<TopoDS_Shape> patch(faces.begin(), faces.end());
-    const ThicknessSamples t = skin_thickness(skin.Shape(), patch, o.thickness);
-    out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
-    add_bodies(out, skins, materials, m, materials.at(m).name + " skin");
+    order.push_back(m);
+    tools_of.push_back(thick.Shape());
   }
-  put_substrate_first(out, substrate, materials, "after the skins");
+
+  // One general fuse of the part with every thickened region splits the
+  // part into its pieces at once (a Common and a Cut per material took five
+  // times as long): a piece that is also a piece of region m's tool is m's
+  // skin, the others are substrate.
+  step(o, "cutting the skins out of the part");
+  BRepAlgoAPI_BuilderAlgo fuse;
+  TopTools_ListOfShape pieces_of;
+  pieces_of.Append(split);
+  for (const TopoDS_Shape& t : tools_of) pieces_of.Append(t);
+  fuse.SetArguments(pieces_of);
+  fuse.SetRunParallel(false);
+  fuse.Build();
+  if (fuse.HasErrors()) throw TopologyError("split: the Boolean that cuts out the skins failed");
+  const auto images = [&](const TopoDS_Shape& argument) {
+    std::vector<TopoDS_Shape> out;
+    const TopTools_ListOfShape& modified = fuse.Modified(argument);
+    if (modified.IsEmpty()) {
+      if (!fuse.IsDeleted(argument)) out = solids_of(argument);
+      return out;
+    }
+    for (const TopoDS_Shape& piece : modified) {
+      for (const TopoDS_Shape& solid : solids_of(piece)) out.push_back(solid);
+    }
+    return out;
+  };
+  std::vector<std::vector<TopoDS_Shape>> tool_pieces;
+  for (const TopoDS_Shape& t : tools_of) tool_pieces.push_back(images(t));
+  std::vector<TopoDS_Shape> substrate;
+  std::vector<std::vector<TopoDS_Shape>> skins(order.size());
+  for (const TopoDS_Shape& piece : images(split)) {
+    std::size_t owner = order.size();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      for (const TopoDS_Shape& t : tool_pieces[k]) {
+        if (!t.IsSame(piece)) continue;
+        if (owner != order.size()) {
+          throw TopologyError("split: the " + materials.at(order[owner]).name + " and " +
+                              materials.at(order[k]).name + " skins overlap (thinner skins, or "
+                              "regions further apart, would keep them apart)");
+        }
+        owner = k;
+      }
+    }
+    (owner == order.size() ? substrate : skins[owner]).push_back(piece);
+  }
+
+  Pieces out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Material m = order[k];
+    if (skins[k].empty()) {
+      throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
+    }
+    step(o, "measuring the " + materials.at(m).name + " skin's thickness");
+    TopoDS_Compound skin;
+    BRep_Builder builder;
+    builder.MakeCompound(skin);
+    for (const TopoDS_Shape& piece : skins[k]) builder.Add(skin, piece);
+    const std::vector<TopoDS_Shape> patch(patches[m].begin(), patches[m].end());
+    const ThicknessSamples t = skin_thickness(skin, patch, o.thickness);
+    out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
+    add_bodies(out, skins[k], materials, m, materials.at(m).name + " skin");
+  }
+  TopoDS_Compound rest;
+  BRep_Builder builder;
+  builder.MakeCompound(rest);
+  for (const TopoDS_Shape& piece : substrate) builder.Add(rest, piece);
+  put_substrate_first(out, rest, materials, "after the skins");
   return out;
 }
 
