@@ -112,8 +112,13 @@ double BrepPart::volume() const {
 }
 
 Box3 BrepPart::bounds() const {
+  // From the geometry alone: BRepBndLib::Add uses a triangulation when the
+  // faces carry one, so the box (and every tolerance taken from it) would
+  // change once the part had been meshed (the screw's diagonal went from
+  // 103 to 51).
   Bnd_Box box;
-  BRepBndLib::Add(impl_->shape, box);
+  BRepBndLib::AddOptimal(impl_->shape, box, /*useTriangulation=*/false,
+                         /*useShapeTolerance=*/false);
   Box3 out;
   if (box.IsVoid()) return out;
   double x0, y0, z0, x1, y1, z1;

@@ -14,6 +14,7 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
 
+#include "brep_tessellation.h"
 #include "export_test_support.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -52,6 +53,22 @@ TEST(BrepPart, KeepsNamesAndColoursWrittenByXcaf) {
   std::size_t named = 0;
   for (const BrepBodyInfo& b : part.bodies()) named += !b.name.empty();
   EXPECT_GT(named, 0u);
+}
+
+// The bounds come from the geometry, tight, and stay the same once the part
+// has been meshed (every tolerance of the split is taken from them).
+TEST(BrepPart, BoundsAreTheSameBeforeAndAfterTessellating) {
+  const BrepPart screw = read_brep_part(kOcctData / "step" / "screw.step");
+  const Box3 before = screw.bounds();
+  const TessellatedPart mesh = tessellate(screw);
+  const Box3 after = screw.bounds();
+  EXPECT_NEAR((after.min - before.min).norm(), 0.0, 1e-9 * before.diagonal());
+  EXPECT_NEAR((after.max - before.max).norm(), 0.0, 1e-9 * before.diagonal());
+  // Tight: the tessellation's own box is within its deflection of it.
+  const Box3 triangles = bounding_box(mesh.mesh);
+  EXPECT_NEAR(triangles.diagonal(), before.diagonal(), 0.01 * before.diagonal());
+  // Meshing twice gives the same triangles.
+  EXPECT_EQ(tessellate(screw).mesh.triangles.size(), mesh.mesh.triangles.size());
 }
 
 TEST(BrepPart, VolumeAndBoundsOfABox) {
