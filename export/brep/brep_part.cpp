@@ -112,19 +112,23 @@ double BrepPart::volume() const {
 }
 
 Box3 BrepPart::bounds() const {
+  if (impl_->bounds) return *impl_->bounds;
   // From the geometry alone: BRepBndLib::Add uses a triangulation when the
   // faces carry one, so the box (and every tolerance taken from it) would
   // change once the part had been meshed (the screw's diagonal went from
-  // 103 to 51).
+  // 103 to 51). The optimal box takes milliseconds on a B-spline face, so it
+  // is kept.
   Bnd_Box box;
   BRepBndLib::AddOptimal(impl_->shape, box, /*useTriangulation=*/false,
                          /*useShapeTolerance=*/false);
   Box3 out;
-  if (box.IsVoid()) return out;
-  double x0, y0, z0, x1, y1, z1;
-  box.Get(x0, y0, z0, x1, y1, z1);
-  out.extend(Vec3(x0, y0, z0));
-  out.extend(Vec3(x1, y1, z1));
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    out.extend(Vec3(x0, y0, z0));
+    out.extend(Vec3(x1, y1, z1));
+  }
+  impl_->bounds = out;
   return out;
 }
 

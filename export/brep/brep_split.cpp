@@ -16,6 +16,7 @@
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepBuilderAPI_Copy.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
@@ -27,6 +28,7 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <TopoDS_Compound.hxx>
+#include <TopoDS_Iterator.hxx>
 #include <GeomAPI_Interpolate.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
@@ -157,6 +159,64 @@ void put_substrate_first(Pieces& out, const TopoDS_Shape& substrate, const Mater
   out.info.insert(out.info.begin(), first.info.begin(), first.info.end());
 }
 
+// The part's pieces after one general fuse with `tools` (a Common and a
+// Cut per tool took several times as long), each with the indices of the
+// tools it lies in: a piece that is also one of a tool's pieces is inside
+// that tool.
+// The pieces' volumes by OCCT's quick rule are good to ~1e-3 (the checks
+// integrate them properly): enough to see a piece missing.
+constexpr double kRoughVolume = 1e-2;
+
+struct FusedPiece {
+  TopoDS_Shape solid;
+  std::vector<std::size_t> tools;
+};
+std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part, const std::vector<TopoDS_Shape>& tools,
+                                    double fuzzy, const std::string& what) {
+  BRepAlgoAPI_BuilderAlgo fuse;
+  TopTools_ListOfShape arguments;
+  arguments.Append(part);
+  for (const TopoDS_Shape& t : tools) arguments.Append(t);
+  fuse.SetArguments(arguments);
+  fuse.SetRunParallel(false);
+  if (fuzzy > 0.0) fuse.SetFuzzyValue(fuzzy);
+  fuse.Build();
+  if (fuse.HasErrors()) throw TopologyError("split: the Boolean that " + what + " failed");
+  const auto images = [&](const TopoDS_Shape& argument) {
+    std::vector<TopoDS_Shape> out;
+    const TopTools_ListOfShape& modified = fuse.Modified(argument);
+    if (modified.IsEmpty()) {
+      if (!fuse.IsDeleted(argument)) out = solids_of(argument);
+      return out;
+    }
+    for (const TopoDS_Shape& piece : modified) {
+      for (const TopoDS_Shape& solid : solids_of(piece)) out.push_back(solid);
+    }
+    return out;
+  };
+  std::vector<std::vector<TopoDS_Shape>> tool_pieces;
+  for (const TopoDS_Shape& t : tools) tool_pieces.push_back(images(t));
+  std::vector<FusedPiece> out;
+  for (const TopoDS_Shape& piece : images(part)) {
+    FusedPiece f{piece, {}};
+    for (std::size_t k = 0; k < tools.size(); ++k) {
+      for (const TopoDS_Shape& t : tool_pieces[k]) {
+        if (t.IsSame(piece)) f.tools.push_back(k);
+      }
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+TopoDS_Compound compound_of(const std::vector<TopoDS_Shape>& shapes) {
+  TopoDS_Compound c;
+  BRep_Builder builder;
+  builder.MakeCompound(c);
+  for (const TopoDS_Shape& s : shapes) builder.Add(c, s);
+  return c;
+}
+
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
                   const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
                   const BrepSplitOptions& o) {
@@ -206,49 +266,75 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     tools_of.push_back(thick.Shape());
   }
 
-  // One general fuse of the part with every thickened region splits the
-  // part into its pieces at once (a Common and a Cut per material took five
-  // times as long): a piece that is also a piece of region m's tool is m's
-  // skin, the others are substrate.
   step(o, "cutting the skins out of the part");
-  BRepAlgoAPI_BuilderAlgo fuse;
-  TopTools_ListOfShape pieces_of;
-  pieces_of.Append(split);
-  for (const TopoDS_Shape& t : tools_of) pieces_of.Append(t);
-  fuse.SetArguments(pieces_of);
-  fuse.SetRunParallel(false);
-  fuse.Build();
-  if (fuse.HasErrors()) throw TopologyError("split: the Boolean that cuts out the skins failed");
-  const auto images = [&](const TopoDS_Shape& argument) {
-    std::vector<TopoDS_Shape> out;
-    const TopTools_ListOfShape& modified = fuse.Modified(argument);
-    if (modified.IsEmpty()) {
-      if (!fuse.IsDeleted(argument)) out = solids_of(argument);
-      return out;
-    }
-    for (const TopoDS_Shape& piece : modified) {
-      for (const TopoDS_Shape& solid : solids_of(piece)) out.push_back(solid);
-    }
-    return out;
-  };
-  std::vector<std::vector<TopoDS_Shape>> tool_pieces;
-  for (const TopoDS_Shape& t : tools_of) tool_pieces.push_back(images(t));
+  // Against the part as it was, the fuse takes a third of the time it takes
+  // against the imprinted faces; but where a region crosses a seam it can
+  // miss pieces. A partition that misses a body, or whose rough volumes do
+  // not add up to the part, is redone against the imprinted faces.
+  // A fuse may widen the tolerances of its arguments' edges in place, and
+  // the part and the tools share edges with the imprinted faces: the later
+  // tries work on copies of those, taken in one piece so that what they
+  // share stays shared. (OCCT's non-destructive mode lost the skins of a
+  // band round the handle; fusing copies of the part made the first try
+  // as slow as the second.)
+  std::vector<TopoDS_Shape> spare_pieces = {split};
+  spare_pieces.insert(spare_pieces.end(), tools_of.begin(), tools_of.end());
+  const TopoDS_Compound originals = compound_of(spare_pieces);
   std::vector<TopoDS_Shape> substrate;
-  std::vector<std::vector<TopoDS_Shape>> skins(order.size());
-  for (const TopoDS_Shape& piece : images(split)) {
-    std::size_t owner = order.size();
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      for (const TopoDS_Shape& t : tool_pieces[k]) {
-        if (!t.IsSame(piece)) continue;
-        if (owner != order.size()) {
-          throw TopologyError("split: the " + materials.at(order[owner]).name + " and " +
-                              materials.at(order[k]).name + " skins overlap (thinner skins, or "
-                              "regions further apart, would keep them apart)");
+  std::vector<std::vector<TopoDS_Shape>> skins;
+  // Tries, in turn: one fuse against the part as it was (fastest); one fuse
+  // against a copy of the imprinted part; a Common and a Cut per material
+  // against another copy (slowest; the way that held where fuses lost a
+  // band's pieces).
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    substrate.clear();
+    skins.assign(order.size(), {});
+    TopoDS_Shape against = part.impl().shape;
+    std::vector<TopoDS_Shape> tools = tools_of;
+    if (attempt > 0) {
+      tools.clear();
+      const TopoDS_Shape copy = BRepBuilderAPI_Copy(originals).Shape();
+      bool first = true;  // the copy of the imprinted part, then the tools
+      for (TopoDS_Iterator it(copy); it.More(); it.Next(), first = false) {
+        if (first) {
+          against = it.Value();
+        } else {
+          tools.push_back(it.Value());
         }
-        owner = k;
       }
     }
-    (owner == order.size() ? substrate : skins[owner]).push_back(piece);
+    if (attempt < 2) {
+      for (const FusedPiece& piece : fuse_pieces(against, tools, 0.0, "cuts out the skins")) {
+        if (piece.tools.size() > 1) {
+          throw TopologyError("split: the " + materials.at(order[piece.tools[0]]).name + " and " +
+                              materials.at(order[piece.tools[1]]).name + " skins overlap "
+                              "(thinner skins, or regions further apart, would keep them apart)");
+        }
+        (piece.tools.empty() ? substrate : skins[piece.tools[0]]).push_back(piece.solid);
+      }
+    } else {
+      TopoDS_Shape rest = against;
+      for (std::size_t k = 0; k < tools.size(); ++k) {
+        BRepAlgoAPI_Common skin(against, tools[k]);
+        BRepAlgoAPI_Cut cut(rest, tools[k]);
+        if (skin.HasErrors() || cut.HasErrors()) {
+          throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name +
+                              " skin failed");
+        }
+        skins[k] = solids_of(skin.Shape());
+        rest = cut.Shape();
+      }
+      substrate = solids_of(rest);
+    }
+    double sum = 0.0;
+    for (const TopoDS_Shape& x : substrate) sum += volume_of(x);
+    for (const auto& list : skins) {
+      for (const TopoDS_Shape& x : list) sum += volume_of(x);
+    }
+    const bool complete =
+        !substrate.empty() &&
+        std::none_of(skins.begin(), skins.end(), [](const auto& k) { return k.empty(); });
+    if (complete && std::abs(sum - part.volume()) <= kRoughVolume * part.volume()) break;
   }
 
   Pieces out;
@@ -258,20 +344,13 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
       throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
     }
     step(o, "measuring the " + materials.at(m).name + " skin's thickness");
-    TopoDS_Compound skin;
-    BRep_Builder builder;
-    builder.MakeCompound(skin);
-    for (const TopoDS_Shape& piece : skins[k]) builder.Add(skin, piece);
+    const TopoDS_Compound skin = compound_of(skins[k]);
     const std::vector<TopoDS_Shape> patch(patches[m].begin(), patches[m].end());
     const ThicknessSamples t = skin_thickness(skin, patch, o.thickness);
     out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
     add_bodies(out, skins[k], materials, m, materials.at(m).name + " skin");
   }
-  TopoDS_Compound rest;
-  BRep_Builder builder;
-  builder.MakeCompound(rest);
-  for (const TopoDS_Shape& piece : substrate) builder.Add(rest, piece);
-  put_substrate_first(out, rest, materials, "after the skins");
+  put_substrate_first(out, compound_of(substrate), materials, "after the skins");
   return out;
 }
 
@@ -410,40 +489,36 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
     require_cut_across(on_mesh, points, d, name);
     cutters[c.traced.left].push_back(sweep_cutter(points, d, diagonal, name));
   }
-  Pieces out;
-  TopoDS_Shape substrate = part.impl().shape;
+  // All cutters in one general fuse; a piece inside several goes to the
+  // lowest material, as if the materials were cut out in turn.
+  step(o, "cutting the part along the sweeps");
+  std::vector<TopoDS_Shape> tools;
+  std::vector<Material> material_of;
   for (const auto& [m, list] : cutters) {
-    step(o, "cutting out the " + materials.at(m).name + " volumes");
-    std::vector<TopoDS_Shape> pieces;
-    for (const TopoDS_Shape& cutter : list) {
-      BRepAlgoAPI_Common inside;
-      BRepAlgoAPI_Cut rest;
-      for (BRepAlgoAPI_BooleanOperation* op : {static_cast<BRepAlgoAPI_BooleanOperation*>(&inside),
-                                               static_cast<BRepAlgoAPI_BooleanOperation*>(&rest)}) {
-        TopTools_ListOfShape a, t;
-        a.Append(substrate);
-        t.Append(cutter);
-        op->SetArguments(a);
-        op->SetTools(t);
-        op->SetFuzzyValue(1e-5 * diagonal);
-        op->Build();
-      }
-      if (inside.HasErrors() || rest.HasErrors()) {
-        throw TopologyError("split: cutting the part along a " + materials.at(m).name +
-                            " boundary failed");
-      }
-      for (const TopoDS_Shape& s : solids_of(inside.Shape())) pieces.push_back(s);
-      substrate = rest.Shape();
+    for (const TopoDS_Shape& cutter : list) tools.push_back(cutter), material_of.push_back(m);
+  }
+  std::map<Material, std::vector<TopoDS_Shape>> inside;
+  std::vector<TopoDS_Shape> rest;
+  for (const FusedPiece& piece :
+       fuse_pieces(part.impl().shape, tools, 1e-5 * diagonal, "cuts along the boundaries")) {
+    if (piece.tools.empty()) {
+      rest.push_back(piece.solid);
+    } else {
+      inside[material_of[piece.tools.front()]].push_back(piece.solid);
     }
-    if (pieces.empty()) {
+  }
+  Pieces out;
+  for (const auto& [m, list] : cutters) {
+    if (inside[m].empty()) {
       throw TopologyError(
           "split: the sweep of the " + materials.at(m).name + " boundary misses the part" +
           (out.solids.empty() ? std::string()
                               : " (or only what earlier cuts took already: regions on opposite "
                                 "sides cut along one line; use skin mode for them)"));
     }
-    add_bodies(out, pieces, materials, m, materials.at(m).name + " (cut)");
+    add_bodies(out, inside[m], materials, m, materials.at(m).name + " (cut)");
   }
+  const TopoDS_Compound substrate = compound_of(rest);
   put_substrate_first(out, substrate, materials, "outside the cuts");
   return out;
 }

@@ -18,6 +18,7 @@ struct BrepPart::Impl {
   TopTools_IndexedMapOfShape solids;  // 1-based
   std::vector<BrepBodyInfo> bodies;   // one per solid, same order
   std::vector<std::optional<Rgb>> face_colours;  // one per face, 0-based
+  mutable std::optional<Box3> bounds;            // computed once, on first use
 
   // Fills the maps from `shape` and gives every solid and face an entry.
   void index();
