@@ -1,26 +1,41 @@
 #include "body_checks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
-#include <algorithm>
-
+#include <Bnd_Box.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
-#include <BRepLProp_SLProps.hxx>
-#include <GeomLProp_SLProps.hxx>
-#include <Geom_Surface.hxx>
-#include <IntCurvesFace_ShapeIntersector.hxx>
-#include <Poly_Triangulation.hxx>
-#include <TopoDS.hxx>
-#include <gp_Lin.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Copy.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
-#include <BRep_Tool.hxx>
+#include <BRepGProp_Domain.hxx>
+#include <BRepGProp_Face.hxx>
+#include <BRepGProp_MeshProps.hxx>
+#include <BRepGProp_Vinert.hxx>
+#include <BRepGProp_VinertGK.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepTools.hxx>
+#include <Geom2d_Curve.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_Surface.hxx>
+#include <Geom_SurfaceOfLinearExtrusion.hxx>
+#include <GeomConvert.hxx>
+#include <GeomLProp_SLProps.hxx>
+#include <gp_Lin.hxx>
 #include <GProp_GProps.hxx>
-#include <ShapeUpgrade_ShapeDivideArea.hxx>
+#include <IntCurvesFace_ShapeIntersector.hxx>
+#include <Poly_Triangulation.hxx>
+#include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 
 #include "occt_part.h"
@@ -28,8 +43,123 @@
 
 namespace shotpaint {
 namespace {
-constexpr double kAreaFraction = 5e-4;
 const double kHeadOn = std::cos(30.0 * M_PI / 180.0);
+
+// OCCT's plain Gauss rule misses up to 16% of a split body's volume: it takes
+// a fixed number of points across the trimmed, many-knot B-spline and offset
+// faces a split leaves. Cutting every face into pieces of 1/2000 of the area
+// first still left up to 7e-7 of a skin's volume and took 20 s a body.
+// Gauss-Kronrod to a tolerance, face by face, agrees with a knot-by-knot
+// composite Gauss rule to 1e-12 on the demo's bodies, in 0.1-0.3 s
+// each (their volumes then sum to the part's within 1e-15). OCCT's adaptive
+// Gauss rule is faster but was 1e-9 off on a rational loft (Gauss-Kronrod
+// 1e-13) and up to 1% off on faces of sweeps.
+constexpr double kFaceTolerance = 1e-12;
+
+// OCCT's Gauss-Kronrod splits a face's boundary curves at their knots only
+// on B-spline surfaces; on a sweep (the cut-through mode's cutting surfaces)
+// it chases every knot of the curves adaptively, ~100 times slower. The same
+// face on the sweep written exactly as a B-spline surface (same parameters,
+// so the edges' curves on it stay) integrates fast, and closer to the truth.
+TopoDS_Face with_spline_surface(const TopoDS_Face& face) {
+  TopLoc_Location location;
+  const Handle(Geom_Surface) sweep = BRep_Tool::Surface(face, location);
+  if (!sweep->IsKind(STANDARD_TYPE(Geom_SurfaceOfLinearExtrusion))) return face;
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  Handle(Geom_BSplineSurface) spline;
+  try {
+    spline = GeomConvert::SurfaceToBSplineSurface(new Geom_RectangularTrimmedSurface(sweep, u0, u1, v0, v1));
+  } catch (const Standard_Failure&) {
+    return face;
+  }
+  // A copy, so the body's own edges keep only their own curves.
+  const TopoDS_Face copy = TopoDS::Face(BRepBuilderAPI_Copy(face).Shape());
+  const TopoDS_Face forward = TopoDS::Face(copy.Oriented(TopAbs_FORWARD));
+  BRep_Tool::Surface(copy, location);  // the copy's placement of its surface
+  BRep_Builder builder;
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(copy, TopAbs_EDGE, edges);
+  for (int i = 1; i <= edges.Extent(); ++i) {
+    const TopoDS_Edge edge = TopoDS::Edge(edges(i).Oriented(TopAbs_FORWARD));
+    const double tolerance = BRep_Tool::Tolerance(edge);
+    double first, last;
+    if (BRep_Tool::IsClosed(edge, forward)) {  // a seam: one curve per side
+      const Handle(Geom2d_Curve) side = BRep_Tool::CurveOnSurface(edge, forward, first, last);
+      const Handle(Geom2d_Curve) other =
+          BRep_Tool::CurveOnSurface(TopoDS::Edge(edge.Reversed()), forward, first, last);
+      builder.UpdateEdge(edge, side, other, spline, location, tolerance);
+    } else {
+      builder.UpdateEdge(edge, BRep_Tool::CurveOnSurface(edge, forward, first, last), spline, location,
+                         tolerance);
+    }
+    builder.Range(edge, spline, location, first, last);
+  }
+  builder.UpdateFace(copy, spline, location, BRep_Tool::Tolerance(copy));
+  return copy;
+}
+
+// A face's share of the volume: the flux of (p - origin) / 3 through it.
+double face_volume(const TopoDS_Face& face, const gp_Pnt& origin) {
+  TopLoc_Location location;
+  if (BRep_Tool::Surface(face, location).IsNull()) {
+    // Faces known only by their triangles (meshes read as B-rep).
+    const Handle(Poly_Triangulation)& triangles = BRep_Tool::Triangulation(face, location);
+    if (triangles.IsNull()) return 0.0;
+    BRepGProp_MeshProps mesh(BRepGProp_MeshProps::Vinert);
+    mesh.SetLocation(origin);
+    mesh.Perform(triangles, location, face.Orientation());
+    return mesh.Mass();
+  }
+  const bool natural = face.NbChildren() == 0;  // no wires: the surface's own bounds
+  const TopoDS_Face spline_face = natural ? face : with_spline_surface(face);
+  BRepGProp_Face surface(/*IsUseSpan=*/true);
+  surface.Load(spline_face);
+  BRepGProp_Domain boundary;
+  if (!natural) boundary.Init(spline_face);
+  BRepGProp_VinertGK integral;
+  integral.SetLocation(origin);
+  const double error = natural ? integral.Perform(surface, kFaceTolerance)
+                               : integral.Perform(surface, boundary, kFaceTolerance);
+  if (error >= 0.0) return integral.Mass();
+  // OCCT gives up (a negative error) when a span does not converge: the
+  // adaptive Gauss rule's rougher share then, which the volume sum check shows.
+  BRepGProp_Vinert gauss;
+  gauss.SetLocation(origin);
+  if (natural) {
+    gauss.Perform(surface, kFaceTolerance);
+  } else {
+    boundary.Init(spline_face);  // from its first edge again
+    gauss.Perform(surface, boundary, kFaceTolerance);
+  }
+  return gauss.Mass();
+}
+
+// Bodies cut from one part do not close exactly: their faces meet within the
+// edges' tolerance, so the flux sum depends slightly on `origin` (on the
+// demo's skins ~1e-7 of their volume over the part's extent). One origin for
+// all the bodies of a split makes those leaks cancel across shared faces.
+double volume_about(const TopoDS_Shape& shape, const gp_Pnt& origin) {
+  double volume = 0.0;
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
+    const TopAbs_Orientation orientation = e.Current().Orientation();
+    if (orientation == TopAbs_FORWARD || orientation == TopAbs_REVERSED) {
+      volume += face_volume(TopoDS::Face(e.Current()), origin);
+    }
+  }
+  return volume;
+}
+
+// The middle of the shape's bounding box: from there the faces' shares stay
+// of the body's size, and do not cancel each other to lose digits.
+gp_Pnt middle_of(const TopoDS_Shape& shape) {
+  Bnd_Box box;
+  BRepBndLib::Add(shape, box, /*useTriangulation=*/false);
+  if (box.IsVoid()) return gp_Pnt(0.0, 0.0, 0.0);
+  double x0, y0, z0, x1, y1, z1;
+  box.Get(x0, y0, z0, x1, y1, z1);
+  return gp_Pnt(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (z0 + z1));
+}
 }  // namespace
 
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape) {
@@ -47,18 +177,7 @@ double volume_of(const TopoDS_Shape& shape) {
 }
 
 double accurate_volume(const TopoDS_Shape& shape) {
-  // OCCT's Gauss rule loses up to 1e-3 of a body's volume on faces trimmed
-  // by the curves a split leaves; its adaptive variant returned volumes 10%
-  // off, and Gauss-Kronrod took a minute a body. Dividing the faces into
-  // pieces of at most a fraction of the area first: on the toothbrush's
-  // splits, 1/1000 left 1.1e-6 of the part's volume unaccounted for, 1/3000
-  // 5e-9 but at four times the cost.
-  GProp_GProps area;
-  BRepGProp::SurfaceProperties(shape, area);
-  ShapeUpgrade_ShapeDivideArea divide(shape);
-  divide.MaxArea() = kAreaFraction * area.Mass();
-  divide.Perform();
-  return volume_of(divide.Result());
+  return volume_about(shape, middle_of(shape));
 }
 
 ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<TopoDS_Shape>& patch,
@@ -112,6 +231,7 @@ SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
   const BrepPart::Impl& p = bodies.impl();
   SplitReport report;
   report.input_volume = input_volume;
+  const gp_Pnt origin = middle_of(p.shape);
   double sum = 0.0;
   for (int s = 1; s <= p.solids.Extent(); ++s) {
     const TopoDS_Shape& solid = p.solids(s);
@@ -127,7 +247,7 @@ SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
     for (TopExp_Explorer e(solid, TopAbs_SHELL); e.More(); e.Next()) {
       b.closed = b.closed && BRep_Tool::IsClosed(e.Current());
     }
-    b.volume = accurate_volume(solid);
+    b.volume = volume_about(solid, origin);
     sum += b.volume;
     report.bodies.push_back(b);
   }
@@ -139,7 +259,7 @@ SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
         throw TopologyError("checking the bodies: the overlap of " + report.bodies[i - 1].name +
                             " and " + report.bodies[j - 1].name + " could not be computed");
       }
-      report.overlap_volume += std::max(0.0, accurate_volume(common.Shape()));
+      report.overlap_volume += std::max(0.0, volume_about(common.Shape(), origin));
     }
   }
   return report;

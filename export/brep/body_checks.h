@@ -13,8 +13,9 @@
 namespace shotpaint {
 
 // Per body: valid (BRepCheck_Analyzer), closed (every shell without free
-// edges), volume; for the whole: the volumes' sum against `input_volume` and
-// the volume every pair of bodies shares (one Boolean common per pair).
+// edges), volume (as accurate_volume, all bodies measured about one point);
+// for the whole: the volumes' sum against `input_volume` and the volume every
+// pair of bodies shares (one Boolean common per pair).
 SplitReport check_bodies(const BrepPart& bodies, double input_volume);
 
 struct ThicknessSamples {
@@ -33,6 +34,8 @@ ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<Topo
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape);
 
 double volume_of(const TopoDS_Shape& shape);  // OCCT's Gauss rule: fast, ~1e-3
-double accurate_volume(const TopoDS_Shape& shape);  // to ~1e-6, a few seconds a body
+// Face by face Gauss-Kronrod to 1e-12 of each face's share: ~1e-12 of the
+// volume in well under a second a body. 0 for a shape without faces.
+double accurate_volume(const TopoDS_Shape& shape);
 
 }  // namespace shotpaint
