@@ -223,11 +223,18 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   const double diagonal = part.bounds().diagonal();
   step(o, "putting the boundary curves on the faces");
   const TriangleBvh on_mesh(mesh.mesh);
+  // Closed faces cut in two first: a curve round a handle then crosses
+  // ordinary edges, which imprinting and the Booleans handle far better
+  // than a loop across one face's seam.
+  const DividedPart divided = divide_closed_faces(part);
+  const TopoDS_Shape& whole = divided.part.impl().shape;
   BRepAlgoAPI_Splitter splitter;
   TopTools_ListOfShape arguments, tools;
-  arguments.Append(part.impl().shape);
+  arguments.Append(whole);
   for (std::size_t i = 0; i < curves.size(); ++i) {
-    for (const TopoDS_Edge& e : curve_on_part(part, mesh, on_mesh, curves[i], i).edges) tools.Append(e);
+    for (const TopoDS_Edge& e : curve_on_part(part, mesh, on_mesh, curves[i], i, &divided).edges) {
+      tools.Append(e);
+    }
   }
   step(o, "splitting the faces along the curves");
   splitter.SetArguments(arguments);
@@ -289,7 +296,7 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   for (int attempt = 0; attempt < 3; ++attempt) {
     substrate.clear();
     skins.assign(order.size(), {});
-    TopoDS_Shape against = part.impl().shape;
+    TopoDS_Shape against = whole;
     std::vector<TopoDS_Shape> tools = tools_of;
     if (attempt > 0) {
       tools.clear();

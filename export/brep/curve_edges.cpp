@@ -10,6 +10,9 @@
 #include <string>
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepClass_FaceClassifier.hxx>
+#include <ShapeBuild_ReShape.hxx>
+#include <ShapeUpgrade_ShapeDivideClosed.hxx>
 #include <BRepLib.hxx>
 #include <BRep_Tool.hxx>
 #include <Geom2dAPI_Interpolate.hxx>
@@ -188,9 +191,47 @@ TopoDS_Edge edge_on_face(const BrepPart::Impl& p, const Run& run, bool periodic,
 
 }  // namespace
 
+DividedPart divide_closed_faces(const BrepPart& part) {
+  const BrepPart::Impl& original = part.impl();
+  ShapeUpgrade_ShapeDivideClosed divide(original.shape);
+  divide.SetNbSplitPoints(1);
+  divide.Perform();
+  DividedPart out{make_part(divide.Result()), {}};
+  const BrepPart::Impl& now = out.part.impl();
+  const Handle(ShapeBuild_ReShape) context = divide.GetContext();
+  out.pieces.resize(static_cast<std::size_t>(original.faces.Extent()));
+  for (int f = 1; f <= original.faces.Extent(); ++f) {
+    const TopoDS_Shape became = context->Value(original.faces(f));
+    for (TopExp_Explorer e(became, TopAbs_FACE); e.More(); e.Next()) {
+      const int index = now.faces.FindIndex(e.Current());
+      if (index > 0) out.pieces[std::size_t(f - 1)].push_back(std::uint32_t(index - 1));
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The piece of face f (divided) whose domain holds uv; the first piece when
+// none does to the tolerance (a point exactly on the cut).
+std::uint32_t piece_holding(const DividedPart& divided, std::uint32_t f, const Vec2& uv,
+                            double tolerance) {
+  const std::vector<std::uint32_t>& pieces = divided.pieces.at(f);
+  if (pieces.empty()) throw TopologyError("face " + std::to_string(f) + " was lost dividing the part");
+  for (std::uint32_t piece : pieces) {
+    const TopoDS_Face& face = TopoDS::Face(divided.part.impl().faces(int(piece) + 1));
+    BRepClass_FaceClassifier classify(face, gp_Pnt2d(uv.x(), uv.y()), tolerance);
+    if (classify.State() == TopAbs_IN || classify.State() == TopAbs_ON) return piece;
+  }
+  return pieces.front();
+}
+
+}  // namespace
+
 CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
-                          const SmoothBoundary& curve, std::size_t index) {
-  const BrepPart::Impl& p = part.impl();
+                          const SmoothBoundary& curve, std::size_t index,
+                          const DividedPart* divided) {
+  const BrepPart::Impl& p = divided ? divided->part.impl() : part.impl();
   const std::string name = "curve " + std::to_string(index) + " (materials " +
                            std::to_string(int{curve.traced.left}) + "/" +
                            std::to_string(int{curve.traced.right}) + ")";
@@ -203,7 +244,9 @@ CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, con
     const SurfaceHit hit = bvh.closest_point(x);
     if (!hit.found()) throw TopologyError(name + ": the tessellation has no triangles");
     const FacePoint f = to_face_point(part, mesh, hit.triangle, hit.barycentric);
-    mapped.push_back({f.face, f.uv, f.point});
+    const std::uint32_t face =
+        divided ? piece_holding(*divided, f.face, f.uv, 1e-9) : f.face;
+    mapped.push_back({face, f.uv, f.point});
     out.points.push_back(f.point);
     out.max_move = std::max(out.max_move, (f.point - x).norm());
   }

@@ -14,6 +14,17 @@
 
 namespace shotpaint {
 
+// A part with every closed (periodic) face cut in two across its seam, so
+// that a curve round it crosses ordinary edges between two faces instead of
+// one face's seam. The pieces keep their faces' surfaces, so (u, v) carry
+// over. `pieces[f]` lists the divided part's faces (0-based) that face f of
+// the original became.
+struct DividedPart {
+  BrepPart part;
+  std::vector<std::vector<std::uint32_t>> pieces;
+};
+DividedPart divide_closed_faces(const BrepPart& part);
+
 struct CurveOnPart {
   std::vector<TopoDS_Edge> edges;  // in curve order; each on one face
   std::vector<Vec3> points;        // the curve's points moved onto the exact faces
@@ -28,7 +39,10 @@ struct CurveOnPart {
 // there the same way (the seam edge's two p-curves). Throws TopologyError
 // naming the curve and the faces when it passes between faces that share no
 // edge.
+// With `divided`, the edges are made on its faces instead (each point goes to
+// the piece of its face that holds its (u, v)).
 CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
-                          const SmoothBoundary& curve, std::size_t index);
+                          const SmoothBoundary& curve, std::size_t index,
+                          const DividedPart* divided = nullptr);
 
 }  // namespace shotpaint

@@ -93,13 +93,12 @@ TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
 
 // A band painted round the grip: a ring of samples round the handle's
 // cross-section, each one painting what faces it. Its two boundary loops
-// cross the side face's seam (the loft's sections start on +y). The curves
-// are put on the faces across the seam, but the skin split of such a band is
-// not reliable yet (docs/molding_split.md), so only the refusals of cut
-// mode are tested here.
-PaintedBrush paint_ring(double radius) {
+// cross the side face's seam (the loft's sections start on +y).
+PaintedBrush paint_ring(double radius, double deflection = 0.0) {
   PaintedBrush b;
-  b.mesh = tessellate(b.part);
+  TessellationOptions tessellation;
+  tessellation.linear_deflection = deflection;
+  b.mesh = tessellate(b.part, tessellation);
   PaintedMesh painted(b.mesh.mesh);
   Stroke ring{0, {}};
   for (int k = 0; k <= 72; ++k) {
@@ -116,6 +115,31 @@ PaintedBrush paint_ring(double radius) {
   b.curves = smooth_boundaries(b.leaves, painted.surface());
   b.painted_area = test::painted_area(b.leaves, 1);
   return b;
+}
+
+// The split divides closed faces in two first, so the loops cross ordinary
+// edges. Before that, with the loops cut at the seam itself, this split
+// succeeded at one of these deflections and failed at the others; so every
+// one is tried.
+TEST(BrepSplit, SkinUnderABandRoundTheGripAtSeveralMeshings) {
+  for (double deflection : {0.0, 0.2, 0.25}) {
+    SCOPED_TRACE("deflection " + std::to_string(deflection));
+    const PaintedBrush b = paint_ring(4.0, deflection);
+    ASSERT_EQ(b.curves.size(), 2u);  // the band's two edges, each a loop round the handle
+    MaterialTable materials;
+    BrepSplitOptions options;
+    options.thickness = 1.0;
+    const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+    ASSERT_EQ(r.report.bodies.size(), 2u);
+    expect_sound(r, b.part.volume());
+    // On a convex handle the band's inner side is shorter: a little under area x t.
+    const double skin = r.report.bodies[1].volume;
+    EXPECT_LT(skin, 1.0 * b.painted_area * options.thickness);
+    EXPECT_GT(skin, 0.8 * b.painted_area * options.thickness);
+    ASSERT_EQ(r.skin_thickness.size(), 1u);
+    EXPECT_GT(r.skin_thickness[0].samples, 20u);
+    EXPECT_NEAR(r.skin_thickness[0].median, options.thickness, 0.01 * options.thickness);
+  }
 }
 
 TEST(BrepSplit, ABandCannotBeCutThrough) {
