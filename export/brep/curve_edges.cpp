@@ -201,10 +201,29 @@ DividedPart divide_closed_faces(const BrepPart& part) {
   const Handle(ShapeBuild_ReShape) context = divide.GetContext();
   out.pieces.resize(static_cast<std::size_t>(original.faces.Extent()));
   for (int f = 1; f <= original.faces.Extent(); ++f) {
+    std::vector<std::uint32_t>& pieces = out.pieces[std::size_t(f - 1)];
     const TopoDS_Shape became = context->Value(original.faces(f));
     for (TopExp_Explorer e(became, TopAbs_FACE); e.More(); e.Next()) {
       const int index = now.faces.FindIndex(e.Current());
-      if (index > 0) out.pieces[std::size_t(f - 1)].push_back(std::uint32_t(index - 1));
+      if (index > 0) pieces.push_back(std::uint32_t(index - 1));
+    }
+    if (!pieces.empty()) continue;
+    // The history can name the pieces under another location (parts from
+    // STEP assemblies); they still lie on the face's own surface.
+    TopLoc_Location at;
+    const Handle(Geom_Surface) surface =
+        BRep_Tool::Surface(TopoDS::Face(original.faces(f)), at);
+    for (int g = 1; g <= now.faces.Extent(); ++g) {
+      TopLoc_Location there;
+      if (BRep_Tool::Surface(TopoDS::Face(now.faces(g)), there) == surface && there == at) {
+        pieces.push_back(std::uint32_t(g - 1));
+      }
+    }
+    if (pieces.empty()) {
+      // Not traceable: the split goes on on the part as it was.
+      DividedPart same{make_part(original.shape), {}};
+      for (int k = 0; k < original.faces.Extent(); ++k) same.pieces.push_back({std::uint32_t(k)});
+      return same;
     }
   }
   return out;
