@@ -14,6 +14,7 @@ import tempfile
 import unittest
 import zlib
 
+import prusaslicer
 from test_cli import run
 
 FREECADCMD = "/usr/bin/freecadcmd"
@@ -152,6 +153,17 @@ class DemoTest(unittest.TestCase):
         self.assertTrue(info["closed"])
         painted = {m["id"]: m for m in info["materials"] if m["triangles"] > 0}
         self.assertEqual(sorted(painted), [0, 1, 2])
+
+    @unittest.skipUnless(prusaslicer.available(), "PrusaSlicer is not installed")
+    def test_prusaslicer_reads_the_bodies_as_three_manifold_objects(self):
+        info = prusaslicer.run(["--info", self.path("toothbrush_bodies.3mf")]).stdout
+        self.assertEqual(info.count("manifold = yes"), 3, info)
+        self.assertNotIn("manifold = no", info)
+        # The substrate is the whole 190 mm handle; the skins are a pad's size.
+        sizes = sorted(float(line.split("=")[1]) for line in info.splitlines()
+                       if line.startswith("size_x"))
+        self.assertAlmostEqual(sizes[-1], 190.0, delta=0.01)
+        self.assertLess(sizes[1], 60.0)
 
     @unittest.skipUnless(os.access(FREECADCMD, os.X_OK), "FreeCAD is not installed")
     def test_freecad_opens_the_bodies_as_valid_named_solids(self):
