@@ -13,8 +13,8 @@
 namespace shotpaint {
 namespace {
 
-// The toothbrush with a thumb pad painted on top of its grip: a short
-// stroke along x, its samples put on the tessellation.
+// A part (the toothbrush unless given) painted with one stroke, and its
+// smooth boundaries.
 struct PaintedBrush {
   BrepPart part = make_toothbrush_part();
   TessellatedPart mesh;
@@ -23,16 +23,19 @@ struct PaintedBrush {
   double painted_area = 0.0;
 };
 
-PaintedBrush paint_brush(double radius, Material material = 1) {
-  PaintedBrush b;
-  b.mesh = tessellate(b.part);
+// Paints one stroke on `b.part` (tessellated with `deflection`, 0 = the
+// default), each sample the surface point nearest one of `near`, then
+// traces and smooths the boundaries.
+void paint_stroke_near(PaintedBrush& b, const std::vector<Vec3>& near, double radius,
+                       Material material, double deflection = 0.0) {
+  TessellationOptions tessellation;
+  tessellation.linear_deflection = deflection;
+  b.mesh = tessellate(b.part, tessellation);
   PaintedMesh painted(b.mesh.mesh);
-  const double x0 = toothbrush_grip_x();
   Stroke stroke{0, {}};
-  for (int k = 0; k <= 10; ++k) {
+  for (const Vec3& x : near) {
     StrokeSample s;
-    const Vec3 above(x0 - 10.0 + 2.0 * k, 0.0, 30.0);
-    s.position = painted.surface().closest_point(above).point;
+    s.position = painted.surface().closest_point(x).point;
     s.radius = radius;
     s.material = material;
     stroke.samples.push_back(s);
@@ -41,6 +44,15 @@ PaintedBrush paint_brush(double radius, Material material = 1) {
   b.leaves = extract_leaf_mesh(painted.forest());
   b.curves = smooth_boundaries(b.leaves, painted.surface());
   b.painted_area = test::painted_area(b.leaves, material);
+}
+
+// The thumb pad on top of the toothbrush's grip: a short stroke along x.
+PaintedBrush paint_brush(double radius, Material material = 1) {
+  PaintedBrush b;
+  const double x0 = toothbrush_grip_x();
+  std::vector<Vec3> above;
+  for (int k = 0; k <= 10; ++k) above.emplace_back(x0 - 10.0 + 2.0 * k, 0.0, 30.0);
+  paint_stroke_near(b, above, radius, material);
   return b;
 }
 
@@ -98,24 +110,12 @@ TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
 // cross the side face's seam (the loft's sections start on +y).
 PaintedBrush paint_ring(double radius, double deflection = 0.0) {
   PaintedBrush b;
-  TessellationOptions tessellation;
-  tessellation.linear_deflection = deflection;
-  b.mesh = tessellate(b.part, tessellation);
-  PaintedMesh painted(b.mesh.mesh);
-  Stroke ring{0, {}};
+  std::vector<Vec3> near;
   for (int k = 0; k <= 72; ++k) {
     const double a = 2.0 * M_PI * k / 72.0;
-    StrokeSample s;
-    const Vec3 near(55.0, 9.0 * std::cos(a), 1.6 + 6.6 * std::sin(a));
-    s.position = painted.surface().closest_point(near).point;
-    s.radius = radius;
-    s.material = 1;
-    ring.samples.push_back(s);
+    near.emplace_back(55.0, 9.0 * std::cos(a), 1.6 + 6.6 * std::sin(a));
   }
-  painted.paint_stroke(ring);
-  b.leaves = extract_leaf_mesh(painted.forest());
-  b.curves = smooth_boundaries(b.leaves, painted.surface());
-  b.painted_area = test::painted_area(b.leaves, 1);
+  paint_stroke_near(b, near, radius, 1, deflection);
   return b;
 }
 
@@ -151,20 +151,9 @@ TEST(BrepSplit, SkinUnderABandRoundTheGripAtSeveralMeshings) {
 PaintedBrush paint_real(const std::string& file, const Vec3& from, const Vec3& to, int samples,
                         double radius) {
   PaintedBrush b{read_brep_part(std::string("/usr/share/opencascade/data/step/") + file)};
-  b.mesh = tessellate(b.part);
-  PaintedMesh painted(b.mesh.mesh);
-  Stroke stroke{0, {}};
-  for (int k = 0; k < samples; ++k) {
-    StrokeSample s;
-    s.position = painted.surface().closest_point(from + (to - from) * k / (samples - 1.0)).point;
-    s.radius = radius;
-    s.material = 1;
-    stroke.samples.push_back(s);
-  }
-  painted.paint_stroke(stroke);
-  b.leaves = extract_leaf_mesh(painted.forest());
-  b.curves = smooth_boundaries(b.leaves, painted.surface());
-  b.painted_area = test::painted_area(b.leaves, 1);
+  std::vector<Vec3> near;
+  for (int k = 0; k < samples; ++k) near.push_back(from + (to - from) * k / (samples - 1.0));
+  paint_stroke_near(b, near, radius, 1);
   return b;
 }
 
