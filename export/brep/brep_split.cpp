@@ -159,14 +159,14 @@ void put_substrate_first(Pieces& out, const TopoDS_Shape& substrate, const Mater
   out.info.insert(out.info.begin(), first.info.begin(), first.info.end());
 }
 
-// The part's pieces after one general fuse with `tools` (a Common and a
-// Cut per tool took several times as long), each with the indices of the
-// tools it lies in: a piece that is also one of a tool's pieces is inside
-// that tool.
 // The pieces' volumes by OCCT's quick rule are good to ~1e-3 (the checks
 // integrate them properly): enough to see a piece missing.
 constexpr double kRoughVolume = 1e-2;
 
+// The part's pieces after one general fuse with `tools` (a Common and a
+// Cut per tool took several times as long), each with the indices of the
+// tools it lies in: a piece that is also one of a tool's pieces is inside
+// that tool.
 struct FusedPiece {
   TopoDS_Shape solid;
   std::vector<std::size_t> tools;
@@ -229,16 +229,16 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   const DividedPart divided = divide_closed_faces(part);
   const TopoDS_Shape& whole = divided.part.impl().shape;
   BRepAlgoAPI_Splitter splitter;
-  TopTools_ListOfShape arguments, tools;
+  TopTools_ListOfShape arguments, curve_edges;
   arguments.Append(whole);
   for (std::size_t i = 0; i < curves.size(); ++i) {
     for (const TopoDS_Edge& e : curve_on_part(part, mesh, on_mesh, curves[i], i, &divided).edges) {
-      tools.Append(e);
+      curve_edges.Append(e);
     }
   }
   step(o, "splitting the faces along the curves");
   splitter.SetArguments(arguments);
-  splitter.SetTools(tools);
+  splitter.SetTools(curve_edges);
   splitter.SetFuzzyValue(1e-6 * diagonal);
   splitter.Build();
   if (splitter.HasErrors()) throw TopologyError("split: imprinting the curves on the faces failed");
@@ -274,25 +274,25 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   }
 
   step(o, "cutting the skins out of the part");
-  // Against the part as it was, the fuse takes a third of the time it takes
-  // against the imprinted faces; but where a region crosses a seam it can
-  // miss pieces. A partition that misses a body, or whose rough volumes do
-  // not add up to the part, is redone against the imprinted faces.
-  // A fuse may widen the tolerances of its arguments' edges in place, and
-  // the part and the tools share edges with the imprinted faces: the later
-  // tries work on copies of those, taken in one piece so that what they
-  // share stays shared. (OCCT's non-destructive mode lost the skins of a
-  // band round the handle; fusing copies of the part made the first try
-  // as slow as the second.)
+  // Tries, in turn:
+  //   0. one fuse against the part with its closed faces divided, not yet
+  //      imprinted (a third of the time of a fuse against the imprinted
+  //      faces);
+  //   1. one fuse against a copy of the imprinted part;
+  //   2. a Common and a Cut per material against another copy (slowest).
+  // A try whose pieces miss a body, or whose rough volumes do not add up to
+  // the part, gives way to the next. A fuse may widen the tolerances of its
+  // arguments' edges in place, and the part and the tools share edges with
+  // the imprinted faces, so tries 1 and 2 work on copies, taken in one piece
+  // so that what they share stays shared. (OCCT's non-destructive mode lost
+  // the skins of a band round the handle; fusing copies of the undivided
+  // part made try 0 as slow as try 1.)
   std::vector<TopoDS_Shape> spare_pieces = {split};
   spare_pieces.insert(spare_pieces.end(), tools_of.begin(), tools_of.end());
   const TopoDS_Compound originals = compound_of(spare_pieces);
+  const double part_volume = part.volume();
   std::vector<TopoDS_Shape> substrate;
   std::vector<std::vector<TopoDS_Shape>> skins;
-  // Tries, in turn: one fuse against the part as it was (fastest); one fuse
-  // against a copy of the imprinted part; a Common and a Cut per material
-  // against another copy (slowest; the way that held where fuses lost a
-  // band's pieces).
   for (int attempt = 0; attempt < 3; ++attempt) {
     substrate.clear();
     skins.assign(order.size(), {});
@@ -341,7 +341,7 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     const bool complete =
         !substrate.empty() &&
         std::none_of(skins.begin(), skins.end(), [](const auto& k) { return k.empty(); });
-    if (complete && std::abs(sum - part.volume()) <= kRoughVolume * part.volume()) break;
+    if (complete && std::abs(sum - part_volume) <= kRoughVolume * part_volume) break;
   }
 
   Pieces out;
@@ -426,18 +426,6 @@ constexpr double kLeastMeanNormal = 0.3;
 // cosine between sweep and normal, median over the curve) slides along it.
 constexpr double kLeastSweepCosine = 0.25;
 
-double painted_area(const LeafMesh& painted, Material m) {
-  double area = 0.0;
-  for (std::size_t t = 0; t < painted.mesh.triangles.size(); ++t) {
-    if (painted.materials[t] != m) continue;
-    const Tri& q = painted.mesh.triangles[t];
-    area += 0.5 * (painted.mesh.positions[q[1]] - painted.mesh.positions[q[0]])
-                      .cross(painted.mesh.positions[q[2]] - painted.mesh.positions[q[0]])
-                      .norm();
-  }
-  return area;
-}
-
 // The cutting surface runs along d through the curve: where d lies nearly
 // in the surface there (a band round a handle cut along its axis), it would
 // slide along the part instead of cutting it.
@@ -470,6 +458,7 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
   const double diagonal = part.bounds().diagonal();
   const TriangleBvh on_mesh(mesh.mesh);
   step(o, "sweeping the cutting surfaces");
+  const std::vector<double> areas = material_areas(painted);
   std::map<Material, std::vector<TopoDS_Shape>> cutters;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const SmoothBoundary& c = curves[i];
@@ -483,7 +472,7 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
       // A region wrapping round the part (a band) has normals cancelling out:
       // its mean normal says nothing about where it faces.
       const Vec3 sum = mean_normal(painted, c.traced.left);
-      const double area = 2.0 * painted_area(painted, c.traced.left);
+      const double area = 2.0 * areas[c.traced.left];
       if (!(sum.norm() > kLeastMeanNormal * area)) {
         throw InvalidInputError("split: the " + materials.at(c.traced.left).name +
                                 " region wraps round the part, so it faces no one way to cut "
@@ -492,7 +481,7 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
       d = sum;
     }
     d.normalize();
-    const std::vector<Vec3> points = curve_on_part(part, mesh, on_mesh, c, i).points;
+    const std::vector<Vec3> points = curve_points_on_part(part, mesh, on_mesh, c, i);
     require_cut_across(on_mesh, points, d, name);
     cutters[c.traced.left].push_back(sweep_cutter(points, d, diagonal, name));
   }

@@ -7,6 +7,8 @@
 #include "curve_edges.h"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 #include <string>
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -59,39 +61,59 @@ struct Crossing {
   Vec2 uv_a, uv_b;
   Vec3 point;
 };
-Crossing cross(const BrepPart::Impl& p, const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
-               const Mapped& x, const Mapped& y, const std::string& curve_name) {
-  const TopoDS_Face& a = face_of(p, x.face);
-  const TopoDS_Face& b = face_of(p, y.face);
+
+// The point nearest the chord's middle on the edges of `face` that `take`
+// accepts, with its (u, v) on both sides as `sides` gives them from the edge
+// and its parameter; nothing when no edge is taken.
+template <class Take, class Sides>
+std::optional<Crossing> nearest_on_edges(const TopoDS_Face& face, const Mapped& x,
+                                         const Mapped& y, Take take, Sides sides) {
   const Vec3 middle = 0.5 * (x.point + y.point);
   const gp_Pnt m(middle.x(), middle.y(), middle.z());
   double best = std::numeric_limits<double>::infinity();
-  Crossing out{};
-  for (TopExp_Explorer e(a, TopAbs_EDGE); e.More(); e.Next()) {
+  std::optional<Crossing> out;
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
     const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
-    bool shared = false;
-    for (const TopoDS_Shape& f : edge_faces.FindFromKey(edge)) shared = shared || f.IsSame(b);
-    if (!shared) continue;
+    if (!take(edge)) continue;
     double first = 0.0, last = 0.0;
     const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
     if (c.IsNull()) continue;
     GeomAPI_ProjectPointOnCurve project(m, c, first, last);
-    if (project.NbPoints() == 0) continue;
-    const double distance = project.LowerDistance();
-    if (distance >= best) continue;
-    best = distance;
-    const double t = project.LowerDistanceParameter();
-    double fa = 0.0, la = 0.0, fb = 0.0, lb = 0.0;
-    const gp_Pnt2d ua = BRep_Tool::CurveOnSurface(edge, a, fa, la)->Value(t);
-    const gp_Pnt2d ub = BRep_Tool::CurveOnSurface(edge, b, fb, lb)->Value(t);
+    if (project.NbPoints() == 0 || project.LowerDistance() >= best) continue;
+    best = project.LowerDistance();
+    const auto [uv_a, uv_b] = sides(edge, project.LowerDistanceParameter());
     const gp_Pnt q = project.NearestPoint();
-    out = {Vec2(ua.X(), ua.Y()), Vec2(ub.X(), ub.Y()), Vec3(q.X(), q.Y(), q.Z())};
+    out = Crossing{uv_a, uv_b, Vec3(q.X(), q.Y(), q.Z())};
   }
-  if (!std::isfinite(best)) {
+  return out;
+}
+
+Vec2 uv_on(const TopoDS_Edge& edge, const TopoDS_Face& face, double t) {
+  double first = 0.0, last = 0.0;
+  const gp_Pnt2d q = BRep_Tool::CurveOnSurface(edge, face, first, last)->Value(t);
+  return Vec2(q.X(), q.Y());
+}
+
+Crossing cross(const BrepPart::Impl& p, const TopTools_IndexedDataMapOfShapeListOfShape& edge_faces,
+               const Mapped& x, const Mapped& y, const std::string& curve_name) {
+  const TopoDS_Face& a = face_of(p, x.face);
+  const TopoDS_Face& b = face_of(p, y.face);
+  const std::optional<Crossing> c = nearest_on_edges(
+      a, x, y,
+      [&](const TopoDS_Edge& edge) {
+        for (const TopoDS_Shape& f : edge_faces.FindFromKey(edge)) {
+          if (f.IsSame(b)) return true;
+        }
+        return false;
+      },
+      [&](const TopoDS_Edge& edge, double t) {
+        return std::pair{uv_on(edge, a, t), uv_on(edge, b, t)};
+      });
+  if (!c) {
     throw TopologyError(curve_name + " passes from face " + std::to_string(x.face) + " to face " +
                         std::to_string(y.face) + ", which share no edge");
   }
-  return out;
+  return *c;
 }
 
 // Whether the step from x to y (on one face) jumps across the face's seam:
@@ -110,36 +132,20 @@ bool crosses_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y) {
 Crossing cross_seam(const BrepPart::Impl& p, const Mapped& x, const Mapped& y,
                     const std::string& curve_name) {
   const TopoDS_Face& face = face_of(p, x.face);
-  const Vec3 middle = 0.5 * (x.point + y.point);
-  const gp_Pnt m(middle.x(), middle.y(), middle.z());
-  double best = std::numeric_limits<double>::infinity();
-  Crossing out{};
-  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
-    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
-    if (!BRep_Tool::IsClosed(edge, face)) continue;
-    double first = 0.0, last = 0.0;
-    const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
-    if (c.IsNull()) continue;
-    GeomAPI_ProjectPointOnCurve project(m, c, first, last);
-    if (project.NbPoints() == 0 || project.LowerDistance() >= best) continue;
-    best = project.LowerDistance();
-    const double t = project.LowerDistanceParameter();
-    double f1 = 0.0, l1 = 0.0, f2 = 0.0, l2 = 0.0;
-    const gp_Pnt2d one = BRep_Tool::CurveOnSurface(edge, face, f1, l1)->Value(t);
-    const gp_Pnt2d two =
-        BRep_Tool::CurveOnSurface(TopoDS::Edge(edge.Reversed()), face, f2, l2)->Value(t);
-    Vec2 a(one.X(), one.Y()), b(two.X(), two.Y());
-    if ((a - x.uv).norm() + (b - y.uv).norm() > (b - x.uv).norm() + (a - y.uv).norm()) {
-      std::swap(a, b);
-    }
-    const gp_Pnt q = project.NearestPoint();
-    out = {a, b, Vec3(q.X(), q.Y(), q.Z())};
-  }
-  if (!std::isfinite(best)) {
+  const std::optional<Crossing> c = nearest_on_edges(
+      face, x, y, [&](const TopoDS_Edge& edge) { return BRep_Tool::IsClosed(edge, face); },
+      [&](const TopoDS_Edge& edge, double t) {
+        Vec2 a = uv_on(edge, face, t), b = uv_on(TopoDS::Edge(edge.Reversed()), face, t);
+        if ((a - x.uv).norm() + (b - y.uv).norm() > (b - x.uv).norm() + (a - y.uv).norm()) {
+          std::swap(a, b);
+        }
+        return std::pair{a, b};
+      });
+  if (!c) {
     throw TopologyError(curve_name + " jumps across face " + std::to_string(x.face) +
                         ", which has no seam edge to cross");
   }
-  return out;
+  return *c;
 }
 
 TopoDS_Edge edge_on_face(const BrepPart::Impl& p, const Run& run, bool periodic, double tolerance,
@@ -245,30 +251,48 @@ std::uint32_t piece_holding(const DividedPart& divided, std::uint32_t f, const V
   return pieces.front();
 }
 
-}  // namespace
+std::string curve_name(const SmoothBoundary& curve, std::size_t index) {
+  return "curve " + std::to_string(index) + " (materials " + std::to_string(int{curve.traced.left}) +
+         "/" + std::to_string(int{curve.traced.right}) + ")";
+}
 
-CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
-                          const SmoothBoundary& curve, std::size_t index,
-                          const DividedPart* divided) {
-  const BrepPart::Impl& p = divided ? divided->part.impl() : part.impl();
-  const std::string name = "curve " + std::to_string(index) + " (materials " +
-                           std::to_string(int{curve.traced.left}) + "/" +
-                           std::to_string(int{curve.traced.right}) + ")";
+// Every point of the curve on its face (a piece of it when `divided`).
+std::vector<Mapped> map_onto_faces(const BrepPart& part, const TessellatedPart& mesh,
+                                   const TriangleBvh& bvh, const SmoothBoundary& curve,
+                                   const std::string& name, const DividedPart* divided) {
   if (curve.points.size() < 2) throw TopologyError(name + " has fewer than 2 points");
-  const double tolerance = 1e-7 * part.bounds().diagonal();
-  CurveOnPart out;
   std::vector<Mapped> mapped;
   mapped.reserve(curve.points.size());
   for (const Vec3& x : curve.points) {
     const SurfaceHit hit = bvh.closest_point(x);
     if (!hit.found()) throw TopologyError(name + ": the tessellation has no triangles");
     const FacePoint f = to_face_point(part, mesh, hit.triangle, hit.barycentric);
-    const std::uint32_t face =
-        divided ? piece_holding(*divided, f.face, f.uv, 1e-9) : f.face;
+    const std::uint32_t face = divided ? piece_holding(*divided, f.face, f.uv, 1e-9) : f.face;
     mapped.push_back({face, f.uv, f.point});
-    out.points.push_back(f.point);
-    out.max_move = std::max(out.max_move, (f.point - x).norm());
   }
+  return mapped;
+}
+
+}  // namespace
+
+std::vector<Vec3> curve_points_on_part(const BrepPart& part, const TessellatedPart& mesh,
+                                       const TriangleBvh& bvh, const SmoothBoundary& curve,
+                                       std::size_t index) {
+  std::vector<Vec3> out;
+  for (const Mapped& m : map_onto_faces(part, mesh, bvh, curve, curve_name(curve, index), nullptr)) {
+    out.push_back(m.point);
+  }
+  return out;
+}
+
+CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
+                          const SmoothBoundary& curve, std::size_t index,
+                          const DividedPart* divided) {
+  const BrepPart::Impl& p = divided ? divided->part.impl() : part.impl();
+  const std::string name = curve_name(curve, index);
+  const double tolerance = 1e-7 * part.bounds().diagonal();
+  CurveOnPart out;
+  const std::vector<Mapped> mapped = map_onto_faces(part, mesh, bvh, curve, name, divided);
 
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndAncestors(p.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);

@@ -27,8 +27,6 @@ DividedPart divide_closed_faces(const BrepPart& part);
 
 struct CurveOnPart {
   std::vector<TopoDS_Edge> edges;  // in curve order; each on one face
-  std::vector<Vec3> points;        // the curve's points moved onto the exact faces
-  double max_move = 0.0;           // largest distance a point moved to get there
 };
 
 // Maps every point of `curve` (on the tessellation, found with `bvh` over
@@ -44,5 +42,11 @@ struct CurveOnPart {
 CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
                           const SmoothBoundary& curve, std::size_t index,
                           const DividedPart* divided = nullptr);
+
+// Only the curve's points moved onto the exact faces (what a cut-through
+// sweep needs): no edges are made. Throws TopologyError like curve_on_part.
+std::vector<Vec3> curve_points_on_part(const BrepPart& part, const TessellatedPart& mesh,
+                                       const TriangleBvh& bvh, const SmoothBoundary& curve,
+                                       std::size_t index);
 
 }  // namespace shotpaint

@@ -12,24 +12,31 @@
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
 #include "shotpaint/geometry/mesh_io.h"
+#include <fstream>
+#include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/mesh_report.h"
 #include "shotpaint/geometry/mmu_segmentation.h"
 #include "shotpaint/geometry/painted_3mf.h"
 
 namespace shotpaint::cli {
-namespace {
-
-bool has_extension(const std::filesystem::path& p, const std::string& ext) {
+std::string lower_extension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ext;
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
 }
 
-}  // namespace
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw IoError(tmp.string() + ": cannot write");
+  });
+}
 
 LoadedPart load_part(const std::filesystem::path& path, const BrushOptions& options) {
   LoadedPart part;
-  if (has_extension(path, ".3mf")) {
+  if (lower_extension(path) == ".3mf") {
     Painted3mf file = read_painted_3mf(path);
     part.materials = file.materials;
     part.mesh = std::make_unique<PaintedMesh>(std::move(file.base), options);

@@ -44,6 +44,12 @@ void print_summary(std::ostream& out, const nlohmann::json& report);
 // An option's value as a number; throws InvalidInputError naming the option.
 double parse_number(const std::string& option, const std::string& text);
 
+// A file name's extension in lower case, with its dot (".step").
+std::string lower_extension(const std::filesystem::path& p);
+
+// Writes `text` to `path` atomically; IoError when it cannot.
+void write_text_file(const std::filesystem::path& path, const std::string& text);
+
 // A number for summaries: 4 significant digits.
 std::string number(double value);
 

@@ -1,13 +1,11 @@
 // shotpaint split: paint (or load a painting of) a CAD part, turn the
 // boundaries into smooth curves, split the part into one body per shot and
 // write the bodies as STEP/IGES, 3MF and STL, with a report of the checks.
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -22,7 +20,6 @@
 #include "commands.h"
 #include "mesh_split.h"
 #include "shotpaint/geometry/curve_repaint.h"
-#include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/boundary_curves.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
@@ -55,15 +52,13 @@ Vec3 parse_direction(const std::string& text) {
 }
 
 bool is_cad(const fs::path& p) {
-  std::string ext = p.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(p);
   return ext == ".step" || ext == ".stp" || ext == ".iges" || ext == ".igs" || ext == ".brep" ||
          ext == ".brp";
 }
 
 BodiesCadFormat cad_format(const fs::path& p) {
-  std::string ext = p.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(p);
   if (ext == ".step" || ext == ".stp") return BodiesCadFormat::kStep;
   if (ext == ".iges" || ext == ".igs") return BodiesCadFormat::kIges;
   throw InvalidInputError("-o " + p.string() + ": the bodies are written as .step/.stp or .iges/.igs");
@@ -87,9 +82,7 @@ Painting paint_and_trace(const SplitArgs& a, LoadedPart& painted, StepClock& clo
 // repainted to the curves and split with CGAL. The bodies are meshes, so the
 // output is a 3MF (a STEP of meshes is not written yet).
 void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
-  std::string ext = fs::path(a.output).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".3mf") {
+  if (lower_extension(a.output) != ".3mf") {
     throw InvalidInputError("-o " + a.output + ": a mesh's bodies are written as .3mf (STEP is for "
                             "CAD parts)");
   }
@@ -123,13 +116,7 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   begin("");
   std::cout << "split " << a.input << " (" << a.mode << ", mesh): " << result.bodies.size()
             << " bodies\n";
-  for (const BodyReport& b : result.report.bodies) {
-    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
-              << (b.valid ? ", free of self-intersections" : ", SELF-INTERSECTING")
-              << (b.closed ? ", closed" : ", OPEN") << "\n";
-  }
-  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
-            << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";
+  print_bodies(std::cout, result.report, {}, "free of self-intersections");
 }
 
 // A painting loaded from a file must have been made on this part's
@@ -222,17 +209,7 @@ void run_split(const SplitArgs& a) {
 
   std::cout << "split " << a.input << " (" << a.mode << "): " << result.report.bodies.size()
             << " bodies\n";
-  for (const BodyReport& b : result.report.bodies) {
-    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
-              << (b.valid ? ", valid" : ", INVALID") << (b.closed ? ", closed" : ", OPEN") << "\n";
-  }
-  for (const SkinThickness& t : result.skin_thickness) {
-    std::cout << "  " << t.material << " skin thickness over " << t.samples << " rays: "
-              << number(t.min) << " to " << number(t.max) << " (median " << number(t.median)
-              << ")\n";
-  }
-  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
-            << " (relative); bodies overlap by " << number(result.report.overlap_volume) << "\n";
+  print_bodies(std::cout, result.report, result.skin_thickness, "valid");
 }
 
 }  // namespace

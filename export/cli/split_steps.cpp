@@ -1,12 +1,10 @@
 #include "split_steps.h"
 
 #include <cstdio>
-#include <fstream>
 #include <utility>
 
-#include "shotpaint/geometry/atomic_file.h"
+#include "cli_support.h"
 #include "shotpaint/geometry/corner_filter.h"
-#include "shotpaint/geometry/errors.h"
 
 namespace shotpaint::cli {
 
@@ -55,13 +53,23 @@ nlohmann::json report_json(const SplitReport& r, const std::vector<SkinThickness
 
 void add_report(StagedOutputs& outputs, const std::string& path,
                 const std::function<nlohmann::json()>& make) {
-  outputs.add("--report", path, [make](const fs::path& p) {
-    write_file_atomically(p, [&](const fs::path& tmp) {
-      std::ofstream out(tmp);
-      out << make().dump(2) << "\n";
-      if (!out) throw IoError(tmp.string() + ": cannot write");
-    });
-  });
+  outputs.add("--report", path,
+              [make](const fs::path& p) { write_text_file(p, make().dump(2) + "\n"); });
+}
+
+void print_bodies(std::ostream& out, const SplitReport& report,
+                  const std::vector<SkinThickness>& thickness, const std::string& valid_word) {
+  for (const BodyReport& b : report.bodies) {
+    out << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
+        << (b.valid ? ", " + valid_word : ", NOT " + valid_word)
+        << (b.closed ? ", closed" : ", OPEN") << "\n";
+  }
+  for (const SkinThickness& t : thickness) {
+    out << "  " << t.material << " skin thickness over " << t.samples << " rays: "
+        << number(t.min) << " to " << number(t.max) << " (median " << number(t.median) << ")\n";
+  }
+  out << "  volumes sum to the part's within " << number(report.volume_sum_error)
+      << " (relative); bodies overlap by " << number(report.overlap_volume) << "\n";
 }
 
 TracedPainting filter_and_trace(PaintedMesh& mesh, StepClock& clock) {

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,12 @@ nlohmann::json report_json(const SplitReport& report, const std::vector<SkinThic
 // Adds the report, made when the outputs are written, to `outputs`.
 void add_report(StagedOutputs& outputs, const std::string& path,
                 const std::function<nlohmann::json()>& make);
+
+// The bodies and the checks, as `split` and `demo` print them: each body
+// with its material, volume and state (`valid_word`: what a sound body is,
+// e.g. "valid"), the skins' thickness, the volume sum and the overlap.
+void print_bodies(std::ostream& out, const SplitReport& report,
+                  const std::vector<SkinThickness>& thickness, const std::string& valid_word);
 
 struct TracedPainting {
   LeafMesh leaves;

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -20,7 +19,6 @@
 #include "cli_support.h"
 #include "demo_pictures.h"
 #include "render_png.h"
-#include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_3mf.h"
@@ -75,19 +73,7 @@ void write_materials_json(const fs::path& path, const MaterialTable& materials, 
     const MaterialInfo& info = materials.at(m);
     list.push_back({{"id", info.id}, {"name", info.name}, {"color", format_hex_color(info.rgb)}});
   }
-  write_file_atomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp);
-    out << list.dump(2) << "\n";
-    if (!out) throw IoError(tmp.string() + ": cannot write");
-  });
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  write_file_atomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw IoError(tmp.string() + ": cannot write");
-  });
+  write_text_file(path, list.dump(2) + "\n");
 }
 
 std::string fixed(double v, int digits) {
@@ -184,23 +170,12 @@ void run_toothbrush_demo(const fs::path& folder) {
   }
   clock.begin("");
 
-  write_text(folder / "report.json",
+  write_text_file(folder / "report.json",
              report_json(result.report, result.skin_thickness, steps).dump(2) + "\n");
-  write_text(folder / "report.md", report_markdown(result, steps, pictures));
+  write_text_file(folder / "report.md", report_markdown(result, steps, pictures));
 
-  std::cout << "\n" << result.report.bodies.size() << " bodies:\n";
-  for (const BodyReport& b : result.report.bodies) {
-    std::cout << "  " << b.name << " [" << b.material << "]: volume " << number(b.volume)
-              << " mm3" << (b.valid ? ", valid" : ", INVALID") << (b.closed ? ", closed" : ", OPEN")
-              << "\n";
-  }
-  for (const SkinThickness& t : result.skin_thickness) {
-    std::cout << "  " << t.material << " skin: " << number(t.min) << " to " << number(t.max)
-              << " mm thick over " << t.samples << " rays\n";
-  }
-  std::cout << "  volumes sum to the part's within " << number(result.report.volume_sum_error)
-            << " (relative); bodies overlap by " << number(result.report.overlap_volume)
-            << " mm3\n";
+  std::cout << "\n" << result.report.bodies.size() << " bodies (mm, mm3):\n";
+  print_bodies(std::cout, result.report, result.skin_thickness, "valid");
   std::cout << "files in " << folder.string() << ":\n"
             << "  toothbrush.step           the part, as made\n"
             << "  grip_strokes.jsonl        the stroke session; materials.json its materials\n"
