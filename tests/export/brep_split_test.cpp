@@ -73,6 +73,23 @@ void expect_sound(const BrepSplitResult& r, double part_volume) {
   EXPECT_NEAR(r.report.input_volume, part_volume, 1e-4 * part_volume);
 }
 
+// A skin split of `b` with thickness t, checked like every split, and its
+// one skin's thickness checked to 1% (the target).
+BrepSplitResult split_one_skin(const PaintedBrush& b, double t) {
+  MaterialTable materials;
+  BrepSplitOptions options;
+  options.thickness = t;
+  BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+  EXPECT_EQ(r.report.bodies.size(), 2u);
+  expect_sound(r, b.part.volume());
+  EXPECT_EQ(r.skin_thickness.size(), 1u);
+  if (!r.skin_thickness.empty()) {
+    EXPECT_GT(r.skin_thickness[0].samples, 20u);
+    EXPECT_NEAR(r.skin_thickness[0].median, t, 0.01 * t);
+  }
+  return r;
+}
+
 TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
   const PaintedBrush b = paint_brush(4.0);
   ASSERT_EQ(b.curves.size(), 1u);
@@ -128,19 +145,12 @@ TEST(BrepSplit, SkinUnderABandRoundTheGripAtSeveralMeshings) {
     SCOPED_TRACE("deflection " + std::to_string(deflection));
     const PaintedBrush b = paint_ring(4.0, deflection);
     ASSERT_EQ(b.curves.size(), 2u);  // the band's two edges, each a loop round the handle
-    MaterialTable materials;
-    BrepSplitOptions options;
-    options.thickness = 1.0;
-    const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+    const BrepSplitResult r = split_one_skin(b, 1.0);
     ASSERT_EQ(r.report.bodies.size(), 2u);
-    expect_sound(r, b.part.volume());
     // On a convex handle the band's inner side is shorter: a little under area x t.
     const double skin = r.report.bodies[1].volume;
-    EXPECT_LT(skin, 1.0 * b.painted_area * options.thickness);
-    EXPECT_GT(skin, 0.8 * b.painted_area * options.thickness);
-    ASSERT_EQ(r.skin_thickness.size(), 1u);
-    EXPECT_GT(r.skin_thickness[0].samples, 20u);
-    EXPECT_NEAR(r.skin_thickness[0].median, options.thickness, 0.01 * options.thickness);
+    EXPECT_LT(skin, 1.0 * b.painted_area);
+    EXPECT_GT(skin, 0.8 * b.painted_area);
   }
 }
 
@@ -150,7 +160,8 @@ TEST(BrepSplit, SkinUnderABandRoundTheGripAtSeveralMeshings) {
 // a B-spline face of the link rod's web.
 PaintedBrush paint_real(const std::string& file, const Vec3& from, const Vec3& to, int samples,
                         double radius) {
-  PaintedBrush b{read_brep_part(std::string("/usr/share/opencascade/data/step/") + file)};
+  PaintedBrush b;
+  b.part = read_brep_part(std::string("/usr/share/opencascade/data/step/") + file);
   std::vector<Vec3> near;
   for (int k = 0; k < samples; ++k) near.push_back(from + (to - from) * k / (samples - 1.0));
   paint_stroke_near(b, near, radius, 1);
@@ -169,17 +180,11 @@ TEST(BrepSplit, SkinOnRealStepParts) {
     SCOPED_TRACE(c.file);
     const PaintedBrush b = paint_real(c.file, c.from, c.to, c.samples, c.radius);
     ASSERT_EQ(b.curves.size(), 1u);
-    MaterialTable materials;
-    BrepSplitOptions options;
-    options.thickness = c.thickness;
-    const BrepSplitResult r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+    const BrepSplitResult r = split_one_skin(b, c.thickness);
     ASSERT_EQ(r.report.bodies.size(), 2u);
-    expect_sound(r, b.part.volume());
     const double skin = r.report.bodies[1].volume;
     EXPECT_GT(skin, 0.7 * b.painted_area * c.thickness);
     EXPECT_LT(skin, 1.3 * b.painted_area * c.thickness);
-    ASSERT_EQ(r.skin_thickness.size(), 1u);
-    EXPECT_NEAR(r.skin_thickness[0].median, c.thickness, 0.01 * c.thickness);
   }
 }
 

@@ -50,12 +50,13 @@ inline std::string read_text(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-// The message of the shotpaint::Error that `f` throws, or "(no error)".
-template <class F>
+// The message of the E (a shotpaint::Error) that `f` throws, or "(no
+// error)"; any other exception goes on up and fails the test.
+template <class E = Error, class F>
 std::string message_of(F&& f) {
   try {
     f();
-  } catch (const Error& e) {
+  } catch (const E& e) {
     return e.what();
   }
   return "(no error)";

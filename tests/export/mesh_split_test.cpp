@@ -11,8 +11,10 @@
 #include <numbers>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "export_test_support.h"
 #include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/mesh_io.h"
@@ -236,14 +238,11 @@ bool on_top_within(const Vec3& c, double x0, double x1, double y0 = -1, double y
   return c.z() > 3.99 && c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1;
 }
 
+
+// The message of the InvalidInputError `f` throws.
 template <class F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InvalidInputError& e) {
-    return e.what();
-  }
-  return "(no InvalidInputError)";
+  return test::message_of<InvalidInputError>(std::forward<F>(f));
 }
 
 TEST(MeshSplitSkin, SquarePatchOnBoxGivesAreaTimesThickness) {

@@ -298,6 +298,22 @@ double area_within(const TriangleMesh& m, const Vec3& c, double r, int n) {
 // but NOT all: the curve dips inside where the staircase runs about a traced
 // edge deep for a stretch (see docs/boundaries.md). The bounds below guard
 // the measured distribution; the jagged painting is about 7% off.
+// The spread of relative errors over many placements: the median, the
+// worst, and how many are within `target`.
+struct Spread {
+  double median = 0.0, worst = 0.0;
+  int within = 0;
+};
+Spread spread_of(std::vector<double> errors, double target) {
+  std::sort(errors.begin(), errors.end());
+  const std::size_t n = errors.size();
+  Spread s;
+  s.median = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
+  s.worst = errors.back();
+  s.within = int(std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= target; }));
+  return s;
+}
+
 TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
   const TriangleMesh ball = test::sphere(6);  // 32,768 triangles, radius 1
   const double r = 0.2;
@@ -318,14 +334,12 @@ TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
     std::printf("  sphere dab %d: tool %.6f, jagged %+.3f%%, repainted %+.3f%%\n", k, tool,
                 100 * jagged, 100 * repainted);
   }
-  std::sort(errors.begin(), errors.end());
-  const double median = 0.5 * (errors[11] + errors[12]);
-  const auto within = std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.005; });
+  const Spread s = spread_of(errors, 0.005);
   std::printf("[ measured ] sphere dab, 24 directions: repainted area off by %.3f%% (median), %.3f%% "
-              "(worst); %d of 24 within 0.5%%\n", 100 * median, 100 * errors.back(), int(within));
-  EXPECT_LE(median, 0.004);
-  EXPECT_GE(within, 16);
-  EXPECT_LE(errors.back(), 0.02);
+              "(worst); %d of 24 within 0.5%%\n", 100 * s.median, 100 * s.worst, s.within);
+  EXPECT_LE(s.median, 0.004);
+  EXPECT_GE(s.within, 16);
+  EXPECT_LE(s.worst, 0.02);
 }
 
 // The plane dab in 24 positions against the grid: the spread that one
@@ -344,14 +358,12 @@ TEST(CurveRepaint, DabsOnAPlaneAtManyPositions) {
     EXPECT_GT(jagged, 3.0 * repainted) << k;
     errors.push_back(repainted);
   }
-  std::sort(errors.begin(), errors.end());
-  const double median = 0.5 * (errors[11] + errors[12]);
-  const auto within = std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 0.005; });
+  const Spread s = spread_of(errors, 0.005);
   std::printf("[ measured ] plane dab, 24 positions: repainted area off by %.3f%% (median), %.3f%% "
-              "(worst); %d of 24 within 0.5%%\n", 100 * median, 100 * errors.back(), int(within));
-  EXPECT_LE(median, 0.003);
-  EXPECT_GE(within, 20);
-  EXPECT_LE(errors.back(), 0.015);
+              "(worst); %d of 24 within 0.5%%\n", 100 * s.median, 100 * s.worst, s.within);
+  EXPECT_LE(s.median, 0.003);
+  EXPECT_GE(s.within, 20);
+  EXPECT_LE(s.worst, 0.015);
 }
 
 // A band painted once round a cylinder: two loops. The repainted band is the
