@@ -22,6 +22,7 @@ add_library(shotpaint_geometry
   src/painted_3mf.cpp
   src/painted_mesh.cpp
   src/ply_io.cpp
+  src/colored_obj.cpp
   src/colored_ply.cpp
   src/preprocess.cpp
   src/primitive_distance.cpp

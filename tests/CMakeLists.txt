@@ -6,6 +6,7 @@ add_executable(geometry_tests
   geometry/boundary_trace_test.cpp
   geometry/boundary_trim_test.cpp
   geometry/catmull_rom_test.cpp
+  geometry/colored_obj_test.cpp
   geometry/corner_filter_test.cpp
   geometry/curve_repaint_test.cpp
   geometry/default_part_test.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <Bnd_Box.hxx>
 #include <BRep_Builder.hxx>
@@ -36,6 +37,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopTools_DataMapOfShapeReal.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 
 #include "occt_part.h"
@@ -44,17 +46,19 @@
 namespace shotpaint {
 namespace {
 const double kHeadOn = std::cos(30.0 * M_PI / 180.0);
+constexpr int kLeastRaysPerFace = 32;
 
 // OCCT's plain Gauss rule misses up to 16% of a split body's volume: it takes
 // a fixed number of points across the trimmed, many-knot B-spline and offset
 // faces a split leaves. Cutting every face into pieces of 1/2000 of the area
 // first still left up to 7e-7 of a skin's volume and took 20 s a body.
-// Gauss-Kronrod to a tolerance, face by face, agrees with a knot-by-knot
-// composite Gauss rule to 1e-12 on the demo's bodies, in 0.1-0.3 s
-// each (their volumes then sum to the part's within 1e-15). OCCT's adaptive
-// Gauss rule is faster but was 1e-9 off on a rational loft (Gauss-Kronrod
-// 1e-13) and up to 1% off on faces of sweeps.
-constexpr double kFaceTolerance = 1e-12;
+// Gauss-Kronrod to a relative tolerance, face by face, is exact on analytic
+// faces and within 2e-10 on the tests' spline solids, and a split's volumes
+// sum to the part's within 6e-9 (the checks ask for 1e-6). A tighter 1e-12
+// took 2-4 times as long on linkrods.step's B-spline web, and did not
+// converge there: its fallback was 1.3e-9 off. OCCT's adaptive Gauss rule is
+// faster but was 1e-9 off on a rational loft and up to 1% off on sweeps.
+constexpr double kFaceTolerance = 1e-9;  // relative, per face
 
 // OCCT's Gauss-Kronrod splits a face's boundary curves at their knots only
 // on B-spline surfaces; on a sweep (the cut-through mode's cutting surfaces)
@@ -139,13 +143,26 @@ double face_volume(const TopoDS_Face& face, const gp_Pnt& origin) {
 // edges' tolerance, so the flux sum depends slightly on `origin` (on the
 // demo's skins ~1e-7 of their volume over the part's extent). One origin for
 // all the bodies of a split makes those leaks cancel across shared faces.
-double volume_about(const TopoDS_Shape& shape, const gp_Pnt& origin) {
+//
+// A split leaves most of the part's faces as they were, shared (same TShape
+// and location) by the part and one of the bodies: `known` keeps each face's
+// share once measured, so checking the bodies integrates only the faces the
+// split made. A face met with the other orientation has the opposite share.
+double volume_about(const TopoDS_Shape& shape, const gp_Pnt& origin,
+                    TopTools_DataMapOfShapeReal* known = nullptr) {
   double volume = 0.0;
   for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
-    const TopAbs_Orientation orientation = e.Current().Orientation();
-    if (orientation == TopAbs_FORWARD || orientation == TopAbs_REVERSED) {
-      volume += face_volume(TopoDS::Face(e.Current()), origin);
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    const TopAbs_Orientation orientation = face.Orientation();
+    if (orientation != TopAbs_FORWARD && orientation != TopAbs_REVERSED) continue;
+    if (known == nullptr) {
+      volume += face_volume(face, origin);
+      continue;
     }
+    const TopoDS_Shape forward = face.Oriented(TopAbs_FORWARD);
+    if (!known->IsBound(forward)) known->Bind(forward, face_volume(TopoDS::Face(forward), origin));
+    const double share = known->Find(forward);
+    volume += orientation == TopAbs_FORWARD ? share : -share;
   }
   return volume;
 }
@@ -193,10 +210,24 @@ ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<Topo
     const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
     const bool reversed = face.Orientation() == TopAbs_REVERSED;
     if (!tri->HasUVNodes()) continue;
+    // Each triangle split m x m ways, so that a face meshed with only a few
+    // triangles (a flat face: two) still gets kLeastRaysPerFace rays.
+    const int m = std::max(1, int(std::ceil(std::sqrt(double(kLeastRaysPerFace) / tri->NbTriangles()))));
+    std::vector<gp_XY> at;
     for (int t = 1; t <= tri->NbTriangles(); ++t) {
       int n[3];
       tri->Triangle(t).Get(n[0], n[1], n[2]);
-      const gp_XY uv = (tri->UVNode(n[0]).XY() + tri->UVNode(n[1]).XY() + tri->UVNode(n[2]).XY()) / 3.0;
+      const gp_XY u0 = tri->UVNode(n[0]).XY(), u1 = tri->UVNode(n[1]).XY(), u2 = tri->UVNode(n[2]).XY();
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; i + j < m; ++j) {  // centres of the sub-triangles, both ways up
+          at.push_back(u0 + (u1 - u0) * ((i + 1.0 / 3.0) / m) + (u2 - u0) * ((j + 1.0 / 3.0) / m));
+          if (i + j + 1 < m) {
+            at.push_back(u0 + (u1 - u0) * ((i + 2.0 / 3.0) / m) + (u2 - u0) * ((j + 2.0 / 3.0) / m));
+          }
+        }
+      }
+    }
+    for (const gp_XY& uv : at) {
       GeomLProp_SLProps props(surface, uv.X(), uv.Y(), 1, 1e-9);
       if (!props.IsNormalDefined()) continue;
       gp_Dir outward = props.Normal();
@@ -227,11 +258,12 @@ ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<Topo
   return out;
 }
 
-SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
+namespace {
+SplitReport check_bodies_about(const BrepPart& bodies, double input_volume, const gp_Pnt& origin,
+                               TopTools_DataMapOfShapeReal* known) {
   const BrepPart::Impl& p = bodies.impl();
   SplitReport report;
   report.input_volume = input_volume;
-  const gp_Pnt origin = middle_of(p.shape);
   double sum = 0.0;
   for (int s = 1; s <= p.solids.Extent(); ++s) {
     const TopoDS_Shape& solid = p.solids(s);
@@ -247,7 +279,7 @@ SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
     for (TopExp_Explorer e(solid, TopAbs_SHELL); e.More(); e.Next()) {
       b.closed = b.closed && BRep_Tool::IsClosed(e.Current());
     }
-    b.volume = volume_about(solid, origin);
+    b.volume = volume_about(solid, origin, known);
     sum += b.volume;
     report.bodies.push_back(b);
   }
@@ -263,6 +295,18 @@ SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
     }
   }
   return report;
+}
+}  // namespace
+
+SplitReport check_bodies(const BrepPart& bodies, double input_volume) {
+  return check_bodies_about(bodies, input_volume, middle_of(bodies.impl().shape), nullptr);
+}
+
+SplitReport check_bodies(const BrepPart& bodies, const TopoDS_Shape& input) {
+  const gp_Pnt origin = middle_of(input);
+  TopTools_DataMapOfShapeReal known;
+  const double input_volume = volume_about(input, origin, &known);
+  return check_bodies_about(bodies, input_volume, origin, &known);
 }
 
 }  // namespace shotpaint

@@ -534,7 +534,7 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
     step(options, "checking the bodies");
     BrepSplitResult result{make_bodies(pieces.solids, std::move(pieces.info)), {},
                            std::move(pieces.thickness)};
-    result.report = check_bodies(result.bodies, accurate_volume(part.impl().shape));
+    result.report = check_bodies(result.bodies, part.impl().shape);
     for (const BodyReport& b : result.report.bodies) {
       if (!b.valid || !b.closed) {
         throw TopologyError("split: the body " + b.name + " came out " +

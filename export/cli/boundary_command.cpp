@@ -35,7 +35,7 @@ struct BoundaryArgs {
   std::string input, output, obj, step, iges, repaint, filtered;
   // Numbers are taken as text and parsed here: CLI11's own conversion errors
   // take two lines, and it lets "nan" through anyway.
-  std::string corner_angle = "135", spacing, tolerance;
+  std::string corner_angle = "135", crease_angle = "45", spacing, tolerance;
   bool spacing_given = false, tolerance_given = false;  // an empty value is still given
   bool no_corner_filter = false;
   bool uniform = false;
@@ -56,6 +56,10 @@ Settings settings_from(const BoundaryArgs& a) {
     throw InvalidInputError("--corner-angle must lie in (0, 180] degrees, got " + a.corner_angle);
   }
   s.corner.threshold_degrees = angle;
+  s.boundary.crease_angle_deg = parse_number("--crease-angle", a.crease_angle);
+  if (!(s.boundary.crease_angle_deg > 0.0 && s.boundary.crease_angle_deg <= 180.0)) {
+    throw InvalidInputError("--crease-angle must lie in (0, 180] degrees, got " + a.crease_angle);
+  }
   if (a.spacing_given) {
     s.boundary.spacing = parse_number("--spacing", a.spacing);
     if (!(s.boundary.spacing > 0.0) || !std::isfinite(s.boundary.spacing)) {
@@ -309,6 +313,12 @@ void add_boundary_command(CLI::App& app) {
       ->type_name("DEGREES")
       ->capture_default_str();
   cmd->add_flag("--no-corner-filter", args->no_corner_filter, "Trace the painting as it is");
+  cmd->add_option("--crease-angle", args->crease_angle,
+                  "Where a boundary runs along a fold of the part sharper than this many "
+                  "degrees (a region filled up to a CAD edge), it stays on the fold; 180 "
+                  "smooths it like the rest, (0, 180]")
+      ->type_name("DEGREES")
+      ->capture_default_str();
   CLI::Option* spacing =
       cmd->add_option(
              "--spacing", args->spacing,

@@ -3,6 +3,7 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "shotpaint/geometry/colored_obj.h"
 #include "shotpaint/geometry/colored_ply.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
@@ -12,8 +13,10 @@
 namespace shotpaint::cli {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct PaintArgs {
-  std::string input, strokes, output, ply, materials;
+  std::string input, strokes, output, ply, obj, materials;
   BrushOptions brush;
   bool preprocess = false;
   bool json = false;
@@ -52,13 +55,22 @@ void run_paint(const PaintArgs& a) {
   const std::size_t before = part.mesh->forest().leaf_count();
   const SessionStats stats = paint_session(*part.mesh, strokes, a.strokes);
   write_painted_3mf(a.output, part.mesh->forest(), part.materials);
-  if (!a.ply.empty()) write_colored_ply(a.ply, extract_leaf_mesh(part.mesh->forest()), part.materials);
+  nlohmann::json outputs = {a.output};
+  if (!a.ply.empty() || !a.obj.empty()) {
+    const LeafMesh leaves = extract_leaf_mesh(part.mesh->forest());
+    if (!a.ply.empty()) write_colored_ply(a.ply, leaves, part.materials), outputs.push_back(a.ply);
+    if (!a.obj.empty()) {
+      write_colored_obj(a.obj, leaves, part.materials);
+      outputs.push_back(a.obj);
+      outputs.push_back(fs::path(a.obj).replace_extension(".mtl").string());
+    }
+  }
   nlohmann::json report = describe(*part.mesh, part.materials);
   report["strokes"] = stats.strokes;
   report["samples"] = stats.samples;
   report["samples_in_contact"] = stats.samples_in_contact;
   report["triangles_before"] = before;
-  report["outputs"] = a.ply.empty() ? nlohmann::json{a.output} : nlohmann::json{a.output, a.ply};
+  report["outputs"] = outputs;
   if (a.json) {
     std::cout << report.dump(2) << "\n";
     return;
@@ -66,7 +78,12 @@ void run_paint(const PaintArgs& a) {
   std::cout << "Painted " << a.input << ": " << stats.strokes << " strokes, " << stats.samples
             << " samples (" << stats.samples_in_contact << " touching the surface)\n";
   print_summary(std::cout, report);
-  std::cout << "  wrote " << a.output << (a.ply.empty() ? "" : " and " + a.ply) << "\n";
+  std::cout << "  wrote";
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    std::cout << (k == 0 ? " " : k + 1 == outputs.size() ? " and " : ", ")
+              << outputs[k].get<std::string>();
+  }
+  std::cout << "\n";
 }
 
 }  // namespace
@@ -80,6 +97,9 @@ void add_paint_command(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", args->output, "Painted model to write (.3mf)")->required();
   cmd->add_option("--ply", args->ply, "Also write the painted triangles as PLY with face colours");
+  cmd->add_option("--obj", args->obj,
+                  "Also write the painted triangles as OBJ, one group per material, with their "
+                  "colours in a .mtl beside it");
   cmd->add_option("--materials", args->materials, "Material names and colours, JSON list");
   cmd->add_option("--r-inf-factor", args->brush.influence_factor,
                   "Influence sphere radius as a multiple of the brush radius")

@@ -94,13 +94,17 @@ void run_mesh_split(const SplitArgs& a, const BrepSplitOptions& brep_options) {
   StagedOutputs outputs;
   MeshSplitResult result;
   nlohmann::json steps = nlohmann::json::array();
+  StepClock clock(steps, "split");
   outputs.add("-o", a.output, [&](const fs::path& p) { write_bodies_3mf(p, result.bodies); });
   if (!a.report.empty()) {
-    add_report(outputs, a.report, [&] { return report_json(result.report, {}, steps); });
+    // Written last, so the time of writing the rest is in it.
+    add_report(outputs, a.report, [&] {
+      clock.begin("writing the report");
+      return report_json(result.report, {}, steps);
+    });
   }
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-  StepClock clock(steps, "split");
   auto begin = [&](const std::string& name) { clock.begin(name); };
   begin("reading and painting the mesh");
   LoadedPart painted = load_part(a.paint.empty() ? a.input : a.paint, BrushOptions{});
@@ -163,6 +167,7 @@ void run_split(const SplitArgs& a) {
   StagedOutputs outputs;
   BrepSplitResult result;
   nlohmann::json steps = nlohmann::json::array();
+  StepClock clock(steps, "split");
   std::vector<MeshBody> meshes;
   outputs.add("-o", a.output, [&](const fs::path& p) {
     BodiesCadOptions o;
@@ -173,12 +178,14 @@ void run_split(const SplitArgs& a) {
     outputs.add("--3mf", a.three_mf, [&](const fs::path& p) { write_bodies_3mf(p, meshes); });
   }
   if (!a.report.empty()) {
-    add_report(outputs, a.report,
-               [&] { return report_json(result.report, result.skin_thickness, steps); });
+    // Written last, so the time of writing the rest is in it.
+    add_report(outputs, a.report, [&] {
+      clock.begin("writing the report");
+      return report_json(result.report, result.skin_thickness, steps);
+    });
   }
   outputs.check_not(a.input);
   if (!a.paint.empty()) outputs.check_not(a.paint);
-  StepClock clock(steps, "split");
   auto begin = [&](const std::string& name) { clock.begin(name); };
 
   begin("reading the part");

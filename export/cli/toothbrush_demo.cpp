@@ -19,6 +19,7 @@
 #include "cli_support.h"
 #include "demo_pictures.h"
 #include "render_png.h"
+#include "shotpaint/geometry/colored_obj.h"
 #include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_3mf.h"
@@ -154,7 +155,11 @@ void run_toothbrush_demo(const fs::path& folder) {
       split_part(part, mesh, traced.leaves, traced.curves, materials, options);
   clock.begin("meshing the bodies");
   const std::vector<MeshBody> meshes = body_meshes(result.bodies);
-  clock.begin("writing STEP, 3MF and STL");
+  clock.begin("repainting to the curves");
+  // Repainted to the smooth curves: the regions as the split cut them.
+  const LeafMesh repainted = repaint_to_curves(traced.leaves, traced.curves).mesh;
+  clock.begin("writing STEP, 3MF, STL and OBJ");
+  write_colored_obj(folder / "toothbrush_painted.obj", repainted, materials);
   write_bodies_cad(folder / "toothbrush_bodies.step", result.bodies);
   write_bodies_3mf(folder / "toothbrush_bodies.3mf", meshes);
   fs::create_directories(stl_dir, ec);
@@ -163,9 +168,7 @@ void run_toothbrush_demo(const fs::path& folder) {
   const bool pictures = renderer_available();
   if (pictures) {
     clock.begin("rendering pictures (POV-Ray)");
-    // Repainted to the smooth curves: the regions as the split cut them.
-    picture_of_painting(repaint_to_curves(traced.leaves, traced.curves).mesh, materials,
-                        folder / "painted.png");
+    picture_of_painting(repainted, materials, folder / "painted.png");
     picture_of_bodies(meshes, folder / "bodies.png");
   }
   clock.begin("");
@@ -180,6 +183,8 @@ void run_toothbrush_demo(const fs::path& folder) {
             << "  toothbrush.step           the part, as made\n"
             << "  grip_strokes.jsonl        the stroke session; materials.json its materials\n"
             << "  toothbrush_painted.3mf    the painted part (opens painted in PrusaSlicer)\n"
+            << "  toothbrush_painted.obj    the same repainted to the curves, a group and\n"
+            << "                            colour (.mtl) per material\n"
             << "  toothbrush_bodies.step    one named, coloured solid per body (FreeCAD)\n"
             << "  toothbrush_bodies.3mf     one object per body (PrusaSlicer)\n"
             << "  bodies_stl/               one STL per body\n"

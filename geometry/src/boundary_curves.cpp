@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <span>
 #include <string>
 
@@ -528,8 +529,8 @@ std::vector<bool> crossing_curves(const std::vector<std::vector<Vec3>>& curves,
 }
 
 // Traced staircase -> smooth curve (not yet on the surface).
-std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
-                            const CurveNeighbourhood& around, const BoundaryOptions& options) {
+std::vector<Vec3> fit_stretch(const BoundaryCurve& traced, const LeafMesh& leaves,
+                              const CurveNeighbourhood& around, const BoundaryOptions& options) {
   const std::size_t n = traced.points.size();
   const std::size_t edges = traced.closed ? n : n - 1;
   const double raw_length = polyline_length(traced.points, traced.closed);
@@ -567,6 +568,91 @@ std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
   return catmull_rom(keys, traced.closed, smoothing);
 }
 
+// Which traced edges run along a fold sharper than the crease angle: the
+// leaves on their two sides (a, b, p) and (b, a, q) have normals further
+// apart than that. Runs of a single edge do not count (a staircase step
+// across a coarse, bent tessellation).
+constexpr std::size_t kLeastCreaseRun = 2;
+// Shorter stretches between creases stay as traced.
+constexpr std::size_t kLeastSmoothedStretch = 3;
+std::vector<bool> crease_edges(const BoundaryCurve& traced, const LeafMesh& leaves,
+                               const CurveNeighbourhood& around, double angle_deg) {
+  const std::size_t n = traced.vertices.size();
+  const std::size_t edges = traced.closed ? n : n - 1;
+  std::vector<bool> crease(edges, false);
+  if (n < 2 || angle_deg >= 180.0) return crease;
+  const double cos_limit = std::cos(angle_deg * std::numbers::pi / 180.0);
+  const auto& x = leaves.mesh.positions;
+  for (std::size_t i = 0; i < edges; ++i) {
+    const std::uint32_t a = traced.vertices[i], b = traced.vertices[(i + 1) % n];
+    const std::uint32_t p = around.apex(a, b), q = around.apex(b, a);
+    if (p == kNoVertex || q == kNoVertex) continue;
+    const Vec3 left = (x[b] - x[a]).cross(x[p] - x[a]);
+    const Vec3 right = (x[a] - x[b]).cross(x[q] - x[b]);
+    if (left.norm() > 0.0 && right.norm() > 0.0) {
+      crease[i] = left.normalized().dot(right.normalized()) < cos_limit;
+    }
+  }
+  // Drop runs shorter than kLeastCreaseRun, walking a closed curve from
+  // just after one of its plain edges so that no run wraps round the walk.
+  const auto plain = std::find(crease.begin(), crease.end(), false);
+  if (plain == crease.end()) return crease;
+  const std::size_t start = traced.closed ? std::size_t(plain - crease.begin()) + 1 : 0;
+  for (std::size_t k = 0; k < edges;) {
+    if (!crease[(start + k) % edges]) {
+      ++k;
+      continue;
+    }
+    std::size_t end = k;
+    while (end < edges && crease[(start + end) % edges]) ++end;
+    if (end - k < kLeastCreaseRun) {
+      for (std::size_t m = k; m < end; ++m) crease[(start + m) % edges] = false;
+    }
+    k = end;
+  }
+  return crease;
+}
+
+// The staircase where it runs along a crease, smoothed (fit_stretch)
+// between the creases as open stretches whose ends, on the creases, stay.
+std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
+                            const CurveNeighbourhood& around, const BoundaryOptions& options) {
+  const std::vector<bool> crease = crease_edges(traced, leaves, around, options.crease_angle_deg);
+  const std::size_t edges = crease.size();
+  const auto creases = std::size_t(std::count(crease.begin(), crease.end(), true));
+  if (creases == 0) return fit_stretch(traced, leaves, around, options);
+  if (creases == edges) return traced.points;
+  const std::size_t n = traced.vertices.size();
+  // A closed curve is walked from the start of one of its crease runs.
+  std::size_t first = 0;
+  if (traced.closed) {
+    while (!(crease[first] && !crease[(first + edges - 1) % edges])) ++first;
+  }
+  std::vector<Vec3> out;
+  std::size_t i = 0;
+  while (i < edges) {
+    const std::size_t e0 = (first + i) % edges;
+    std::size_t j = i + 1;
+    while (j < edges && crease[(first + j) % edges] == crease[e0]) ++j;
+    // Edges i..j-1 of the walk, vertices i..j.
+    BoundaryCurve stretch;
+    stretch.left = traced.left;
+    stretch.right = traced.right;
+    stretch.start = stretch.end = CurveEnd::kJunction;
+    for (std::size_t k = i; k <= j; ++k) {
+      stretch.vertices.push_back(traced.vertices[(first + k) % n]);
+      stretch.points.push_back(traced.points[(first + k) % n]);
+    }
+    const bool smooth = !crease[e0] && j - i >= kLeastSmoothedStretch;
+    const std::vector<Vec3> part =
+        smooth ? fit_stretch(stretch, leaves, around, options) : stretch.points;
+    out.insert(out.end(), part.begin(), part.end() - 1);  // its last point starts the next
+    i = j;
+  }
+  if (!traced.closed) out.push_back(traced.points.back());
+  return out;
+}
+
 }  // namespace
 
 std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const TriangleBvh& surface,
@@ -574,6 +660,10 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
   check(options.spacing, "the key-point spacing");
   check(options.surface_tolerance, "the surface tolerance");
   check(options.auto_spacing_edges, "the automatic spacing factor");
+  if (!(options.crease_angle_deg > 0.0 && options.crease_angle_deg <= 180.0)) {
+    throw InvalidInputError("the crease angle must be above 0 and at most 180 degrees, got " +
+                            std::to_string(options.crease_angle_deg));
+  }
   if (options.spacing == 0.0 && options.auto_spacing_edges == 0.0) {
     throw InvalidInputError(
         "the automatic spacing factor must be positive when no spacing is given");

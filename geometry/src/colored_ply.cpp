@@ -7,6 +7,7 @@
 
 #include "shotpaint/geometry/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "leaf_mesh_check.h"
 
 namespace shotpaint {
 namespace {
@@ -38,11 +39,8 @@ std::string header(std::size_t vertices, std::size_t faces) {
 
 void write_colored_ply(const std::filesystem::path& path, const LeafMesh& leaves,
                        const MaterialTable& materials) {
+  require_writable(leaves, "write_colored_ply");
   const TriangleMesh& mesh = leaves.mesh;
-  if (leaves.materials.size() != mesh.triangles.size()) {
-    throw InvalidInputError("write_colored_ply: " + std::to_string(leaves.materials.size()) +
-                            " materials for " + std::to_string(mesh.triangles.size()) + " triangles");
-  }
   std::string data = header(mesh.positions.size(), mesh.triangles.size());
   data.reserve(data.size() + 12 * mesh.positions.size() + 17 * mesh.triangles.size());
   for (const Vec3& p : mesh.positions) {
@@ -50,19 +48,8 @@ void write_colored_ply(const std::filesystem::path& path, const LeafMesh& leaves
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Material m = leaves.materials[t];
-    if (m >= kMaterialCount) {
-      throw InvalidInputError("write_colored_ply: triangle " + std::to_string(t) + " has material " +
-                              std::to_string(m) + ", beyond the table's " +
-                              std::to_string(kMaterialCount));
-    }
     data.push_back(3);
-    for (std::uint32_t v : mesh.triangles[t]) {
-      if (v >= mesh.positions.size()) {
-        throw InvalidInputError("write_colored_ply: triangle " + std::to_string(t) +
-                                " refers to vertex " + std::to_string(v));
-      }
-      put_u32(data, v);
-    }
+    for (std::uint32_t v : mesh.triangles[t]) put_u32(data, v);
     for (std::uint8_t c : materials.at(m).rgb) data.push_back(static_cast<char>(c));
     data.push_back(static_cast<char>(m));
   }

@@ -332,6 +332,7 @@ class BoundaryCliTest(PaintedBoxTestCase):
                  ("--spacing", "abc"), ("--tolerance", "0"), ("--tolerance", "-1e-3"),
                  ("--spacing", ""), ("--tolerance", "NaN"), ("--tolerance", ""), ("--corner-angle", "0"), ("--corner-angle", "-10"),
                  ("--corner-angle", "180.5"), ("--corner-angle", "nan"), ("--corner-angle", ""),
+                 ("--crease-angle", "0"), ("--crease-angle", "181"), ("--crease-angle", "nan"),
                  ("--painted-side", "sideways")]
         for option, value in cases:
             with self.subTest(option=option, value=value):
@@ -339,6 +340,7 @@ class BoundaryCliTest(PaintedBoxTestCase):
                                      self.path("c.step"), option, value], option)
         # The edge of the range is allowed.
         self.boundary(painted, "--corner-angle", "180")
+        self.boundary(painted, "--crease-angle", "180")
 
     def test_unreadable_and_broken_files(self):
         self.expect_failure(["boundary", self.path("nope.3mf"), "-o", self.curves], "nope.3mf")

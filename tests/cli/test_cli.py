@@ -111,6 +111,39 @@ class CliTest(unittest.TestCase):
         with open(ply, "rb") as f:
             self.assertTrue(f.read(3) == b"ply")
 
+    def test_paint_writes_an_obj_grouped_by_material(self):
+        obj = os.path.join(self.dir, "out.obj")
+        r = run("paint", self.box, "--strokes", self.strokes, "-o", self.out, "--obj", obj)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("out.mtl", r.stdout)
+        vertices, area, group, library = [], {}, None, None
+        with open(obj) as f:
+            for line in f:
+                words = line.split()
+                if not words:
+                    continue
+                if words[0] == "mtllib":
+                    library = words[1]
+                elif words[0] == "v":
+                    vertices.append([float(x) for x in words[1:4]])
+                elif words[0] == "usemtl":
+                    group = words[1]
+                elif words[0] == "f":
+                    a, b, c = (vertices[int(i) - 1] for i in words[1:4])
+                    u = [b[k] - a[k] for k in range(3)]
+                    v = [c[k] - a[k] for k in range(3)]
+                    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+                    area[group] = area.get(group, 0.0) + 0.5 * math.sqrt(sum(x * x for x in n))
+        self.assertEqual(library, "out.mtl")
+        # Each group's area is the painted area the 3MF reports for it.
+        report = {"m%d_%s" % (m["id"], m["name"].replace(" ", "_")): m["area"]
+                  for m in self.info(self.out)["materials"] if m["triangles"]}
+        self.assertEqual(set(area), set(report))
+        for name, a in report.items():
+            self.assertAlmostEqual(area[name], a, delta=1e-6 * a, msg=name)
+        with open(os.path.join(self.dir, "out.mtl")) as f:
+            self.assertEqual(sorted(l.split()[1] for l in f if l.startswith("newmtl")), sorted(report))
+
     def test_painting_continues_from_a_saved_3mf(self):
         self.assertEqual(run("paint", self.box, "--strokes", self.strokes, "-o", self.out).returncode, 0)
         first = self.info(self.out)

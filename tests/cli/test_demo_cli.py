@@ -100,12 +100,16 @@ class DemoTest(unittest.TestCase):
     def test_the_job_succeeds_and_names_its_steps(self):
         self.assertEqual(self.result.returncode, 0, self.result.stderr)
         for step in ("tessellating", "painting the grip", "checking the bodies",
-                     "writing STEP, 3MF and STL"):
+                     "writing STEP, 3MF, STL and OBJ"):
             self.assertIn(step, self.result.stdout)
         for name in ("toothbrush.step", "grip_strokes.jsonl", "materials.json",
                      "toothbrush_painted.3mf", "toothbrush_bodies.step", "toothbrush_bodies.3mf",
+                     "toothbrush_painted.obj", "toothbrush_painted.mtl",
                      "report.json", "report.md", "painted.png", "bodies.png"):
             self.assertGreater(os.path.getsize(self.path(name)), 0, name)
+        with open(self.path("toothbrush_painted.obj")) as f:
+            groups = [l.split()[1] for l in f if l.startswith("usemtl")]
+        self.assertEqual(groups, ["m0_PP_substrate", "m1_TPE_grip", "m2_TPE_soft-touch"])
         stls = sorted(os.listdir(self.path("bodies_stl")))
         self.assertEqual(len(stls), 3, stls)
         self.assertFalse([n for n in os.listdir(self.folder) if n.startswith(".shotpaint")])

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <string>
 
+#include <BRepPrimAPI_MakeBox.hxx>
+
 #include "export_test_support.h"
+#include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_mesh.h"
 #include "toothbrush.h"
@@ -186,6 +189,26 @@ TEST(BrepSplit, SkinOnRealStepParts) {
     EXPECT_GT(skin, 0.7 * b.painted_area * c.thickness);
     EXPECT_LT(skin, 1.3 * b.painted_area * c.thickness);
   }
+}
+
+TEST(BrepSplit, SkinUnderAWholeFaceOfABox) {
+  // A face filled right up to its edges, as a designer paints a CAD face:
+  // the boundary runs along the part's own edges, and the skin is a slab.
+  PaintedBrush b;
+  b.part = make_part(BRepPrimAPI_MakeBox(40.0, 20.0, 10.0).Shape());
+  b.mesh = tessellate(b.part);
+  b.leaves = extract_leaf_mesh(PaintedMesh(b.mesh.mesh).forest());
+  const auto& x = b.leaves.mesh.positions;
+  for (std::size_t t = 0; t < b.leaves.mesh.triangles.size(); ++t) {
+    const Tri& q = b.leaves.mesh.triangles[t];
+    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99) b.leaves.materials[t] = 1;
+  }
+  b.curves = smooth_boundaries(b.leaves, TriangleBvh(b.leaves.mesh));
+  ASSERT_EQ(b.curves.size(), 1u);
+  for (const Vec3& p : b.curves[0].points) EXPECT_NEAR(p.z(), 10.0, 1e-9) << p.transpose();
+  const BrepSplitResult r = split_one_skin(b, 1.5);
+  ASSERT_EQ(r.report.bodies.size(), 2u);
+  EXPECT_NEAR(r.report.bodies[1].volume, 40.0 * 20.0 * 1.5, 1e-6);
 }
 
 TEST(BrepSplit, ABandCannotBeCutThrough) {

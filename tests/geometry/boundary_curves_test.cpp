@@ -530,6 +530,80 @@ TEST(BoundaryCurves, CurveLeavingAJunctionAndComingBackKeepsItsLoop) {
   EXPECT_NO_THROW(repaint_to_curves(leaves, curves));
 }
 
+// A box's leaves with every leaf facing +z (the top face) made material 1:
+// a region filled up to the part's edges, as a CAD face would be.
+LeafMesh with_top_filled(const PaintedMesh& painted) {
+  LeafMesh leaves = extract_leaf_mesh(painted.forest());
+  for (std::size_t t = 0; t < leaves.mesh.triangles.size(); ++t) {
+    const Tri& q = leaves.mesh.triangles[t];
+    const auto& x = leaves.mesh.positions;
+    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99) leaves.materials[t] = 1;
+  }
+  return leaves;
+}
+
+// Distance from the rim of the top face z = 1 of the box [0, 4] x [0, 2] x [0, 1].
+double from_top_rim(const Vec3& p) {
+  const double inside = std::min({p.x(), 4.0 - p.x(), p.y(), 2.0 - p.y()});
+  return std::hypot(p.z() - 1.0, std::abs(inside));
+}
+
+TEST(BoundaryCurves, RegionFilledToAFoldStaysOnIt) {
+  const PaintedMesh painted(test::box(Vec3(0, 0, 0), Vec3(4, 2, 1)));
+  const LeafMesh leaves = with_top_filled(painted);
+  const auto curves = smooth_boundaries(leaves, painted.surface());
+  ASSERT_EQ(curves.size(), 1u);
+  const SmoothBoundary& c = curves[0];
+  EXPECT_TRUE(c.traced.closed);
+  for (const Vec3& p : c.points) EXPECT_LT(from_top_rim(p), 1e-12) << p.transpose();
+  EXPECT_NEAR(c.length, 12.0, 1e-12);
+  // Without the crease rule the curve leaves the top for the sides, as it
+  // moves out from any staircase towards where a tool's edge would run.
+  BoundaryOptions off;
+  off.crease_angle_deg = 180.0;
+  double furthest = 0.0;
+  for (const Vec3& p : smooth_boundaries(leaves, painted.surface(), off)[0].points) {
+    furthest = std::max(furthest, from_top_rim(p));
+  }
+  EXPECT_GT(furthest, 0.05);
+}
+
+TEST(BoundaryCurves, DabOverAFilledFacesEdgeIsSmoothedBetweenTheFolds) {
+  // The top filled, and a dab of R 0.5 centred on the top's front edge
+  // spilling down the front face y = 0: the boundary follows the rim,
+  // dips down the front in a half circle and comes back to the rim.
+  PaintedMesh painted(test::box(Vec3(0, 0, 0), Vec3(4, 2, 1)));
+  const double r = 0.5, d = painted.options().edge_factor * r;
+  painted.paint_stroke(Stroke{0, {sample_at(Vec3(2.0, 0.0, 1.0), r, 1)}});
+  const auto curves = smooth_boundaries(with_top_filled(painted), painted.surface());
+  ASSERT_EQ(curves.size(), 1u);
+  std::size_t on_rim = 0, on_front = 0;
+  // Where the half circle meets the rim it must end on the staircase,
+  // which runs inside the tool's edge by up to a leaf; away from the rim
+  // the fit moves it out onto the edge.
+  double worst = 0.0, worst_near_rim = 0.0, rim_distance = 0.0;
+  for (const Vec3& p : curves[0].points) {
+    if (p.z() > 1.0 - 1e-12) {
+      ++on_rim;
+      rim_distance = std::max(rim_distance, from_top_rim(p));
+    } else {
+      ++on_front;
+      EXPECT_NEAR(p.y(), 0.0, 1e-12) << p.transpose();
+      // The tool's edge on the front: the circle of radius r about (2, 0, 1).
+      const double off = std::abs(std::hypot(p.x() - 2.0, p.z() - 1.0) - r);
+      double& slot = 1.0 - p.z() > 2.0 * d ? worst : worst_near_rim;
+      slot = std::max(slot, off);
+    }
+  }
+  EXPECT_GT(on_rim, 10u);
+  EXPECT_GT(on_front, 10u);
+  EXPECT_LT(rim_distance, 1e-12);
+  std::cout << "half circle on the front: furthest from the tool's edge " << worst / d
+            << " d' (within 2 d' of the rim: " << worst_near_rim / d << " d')\n";
+  EXPECT_LT(worst, kMaxHausdorff * d);
+  EXPECT_LT(worst_near_rim, d);
+}
+
 TEST(BoundaryCurves, RejectsBadOptions) {
   PaintedMesh painted(test::flat_grid(10, 4.0));
   painted.paint_stroke(Stroke{0, {sample_at(Vec3(2, 2, 0), 0.5, 1)}});
@@ -541,6 +615,11 @@ TEST(BoundaryCurves, RejectsBadOptions) {
     BoundaryOptions tolerance;
     tolerance.surface_tolerance = bad;
     EXPECT_THROW(smooth_boundaries(leaves, painted.surface(), tolerance), InvalidInputError) << bad;
+  }
+  for (double bad : {0.0, -10.0, 181.0, std::nan("")}) {
+    BoundaryOptions crease;
+    crease.crease_angle_deg = bad;
+    EXPECT_THROW(smooth_boundaries(leaves, painted.surface(), crease), InvalidInputError) << bad;
   }
   BoundaryOptions none;
   none.auto_spacing_edges = 0.0;

@@ -38,6 +38,13 @@ struct BoundaryOptions {
   // way is sampled to measure it.
   double surface_tolerance = 0.0;
   PaintedSide painted_side = PaintedSide::kLeft;
+  // Where the boundary runs along a fold of the surface sharper than this
+  // (the two leaves beside a traced edge meet at more than this angle
+  // between their normals, over at least two edges in a row), it stays on
+  // the fold: a region filled up to a CAD part's edge ends on that edge.
+  // The rest of the curve is smoothed between the folds' ends. 180 turns
+  // it off. Above the tessellation's own angles (BRepMesh's default 0.5 rad).
+  double crease_angle_deg = 45.0;
 };
 
 struct SmoothBoundary {
@@ -54,7 +61,8 @@ struct SmoothBoundary {
 };
 
 // Throws InvalidInputError for a spacing, factor or tolerance that is
-// negative or not finite (or no spacing with a zero factor), and whatever
+// negative or not finite (or no spacing with a zero factor), a crease angle
+// outside (0, 180], and whatever
 // trace_boundaries throws. `surface` must be built over
 // the same surface as `leaves` (the base mesh is enough: leaves lie on it).
 std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const TriangleBvh& surface,
