@@ -65,9 +65,11 @@ const Scene& scene() {
 }
 
 void count_curves(benchmark::State& state, const std::vector<SmoothBoundary>& curves) {
-  std::size_t traced = 0, points = 0;
+  std::size_t traced = 0, points = 0, on_folds = 0, curves_on_folds = 0;
   double surface = 0.0, raw = 0.0;
   for (const SmoothBoundary& c : curves) {
+    on_folds += c.edges_on_folds;
+    curves_on_folds += c.edges_on_folds > 0;
     traced += c.traced.points.size();
     points += c.points.size();
     surface = std::max(surface, c.max_surface_distance);
@@ -76,6 +78,8 @@ void count_curves(benchmark::State& state, const std::vector<SmoothBoundary>& cu
   state.counters["curves"] = double(curves.size());
   state.counters["traced_points"] = double(traced);
   state.counters["smooth_points"] = double(points);
+  state.counters["edges_on_folds"] = double(on_folds);
+  state.counters["curves_on_folds"] = double(curves_on_folds);
   state.counters["max_surface_dist_rel"] = surface / scene().painted.diagonal();
   state.counters["max_raw_dist_rel"] = raw / scene().painted.diagonal();
 }

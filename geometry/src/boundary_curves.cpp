@@ -616,10 +616,12 @@ std::vector<bool> crease_edges(const BoundaryCurve& traced, const LeafMesh& leav
 // The staircase where it runs along a crease, smoothed (fit_stretch)
 // between the creases as open stretches whose ends, on the creases, stay.
 std::vector<Vec3> fit_curve(const BoundaryCurve& traced, const LeafMesh& leaves,
-                            const CurveNeighbourhood& around, const BoundaryOptions& options) {
+                            const CurveNeighbourhood& around, const BoundaryOptions& options,
+                            std::size_t* on_folds = nullptr) {
   const std::vector<bool> crease = crease_edges(traced, leaves, around, options.crease_angle_deg);
   const std::size_t edges = crease.size();
   const auto creases = std::size_t(std::count(crease.begin(), crease.end(), true));
+  if (on_folds != nullptr) *on_folds = creases;
   if (creases == 0) return fit_stretch(traced, leaves, around, options);
   if (creases == edges) return traced.points;
   const std::size_t n = traced.vertices.size();
@@ -685,10 +687,11 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
   const std::size_t count = traced_curves.size();
   std::vector<ProjectedCurve> projected(count);
   std::vector<bool> closed(count);
+  std::vector<std::size_t> folds(count, 0);
   for (std::size_t c = 0; c < count; ++c) {
     const BoundaryCurve& traced = traced_curves[c];
     closed[c] = traced.closed;
-    projected[c] = project_onto_surface(surface, fit_curve(traced, leaves, around, options),
+    projected[c] = project_onto_surface(surface, fit_curve(traced, leaves, around, options, &folds[c]),
                                         traced.closed, projection);
   }
   // Moving a tight bend out to where the tool's edge ran, or smoothing across
@@ -718,6 +721,7 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
     BoundaryCurve& traced = traced_curves[c];
     SmoothBoundary b;
     b.on_staircase = fallen[c];
+    b.edges_on_folds = folds[c];
     b.points = std::move(projected[c].points);
     b.max_surface_distance = projected[c].max_surface_distance;
     b.length = polyline_length(b.points, traced.closed);

@@ -557,12 +557,15 @@ TEST(BoundaryCurves, RegionFilledToAFoldStaysOnIt) {
   EXPECT_TRUE(c.traced.closed);
   for (const Vec3& p : c.points) EXPECT_LT(from_top_rim(p), 1e-12) << p.transpose();
   EXPECT_NEAR(c.length, 12.0, 1e-12);
+  EXPECT_EQ(c.edges_on_folds, c.traced.points.size());  // closed: as many edges as points
   // Without the crease rule the curve leaves the top for the sides, as it
   // moves out from any staircase towards where a tool's edge would run.
   BoundaryOptions off;
   off.crease_angle_deg = 180.0;
   double furthest = 0.0;
-  for (const Vec3& p : smooth_boundaries(leaves, painted.surface(), off)[0].points) {
+  const SmoothBoundary smoothed = smooth_boundaries(leaves, painted.surface(), off)[0];
+  EXPECT_EQ(smoothed.edges_on_folds, 0u);
+  for (const Vec3& p : smoothed.points) {
     furthest = std::max(furthest, from_top_rim(p));
   }
   EXPECT_GT(furthest, 0.05);

@@ -58,6 +58,9 @@ struct SmoothBoundary {
   // staircase instead: smoothed along it where that is clean, else the traced
   // edges themselves.
   bool on_staircase = false;
+  // Traced edges kept as they are because they run along a fold sharper
+  // than BoundaryOptions::crease_angle_deg.
+  std::size_t edges_on_folds = 0;
 };
 
 // Throws InvalidInputError for a spacing, factor or tolerance that is
