@@ -42,6 +42,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(pugixml REQUIRED)
 
 add_subdirectory(geometry)
+add_subdirectory(haptics)
 if(SHOTPAINT_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_subdirectory(export)

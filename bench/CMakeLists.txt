@@ -44,3 +44,12 @@ if(TARGET shotpaint_brep)
   target_link_libraries(split_case PRIVATE shotpaint_split_cases shotpaint_curve_files
     nlohmann_json::nlohmann_json)
 endif()
+
+# The haptic force loop's step on the 69k and 1.1M-triangle bunnies; see
+# docs/haptics.md.
+add_executable(haptics_bench
+  bench_meshes.cpp
+  haptics_bench.cpp
+)
+target_link_libraries(haptics_bench PRIVATE shotpaint_haptics benchmark::benchmark_main)
+target_compile_definitions(haptics_bench PRIVATE SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}")

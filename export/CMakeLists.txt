@@ -19,9 +19,10 @@ add_executable(shotpaint
   cli/split_steps.cpp
   cli/toothbrush_demo.cpp
   cli/demo_pictures.cpp
+  cli/haptics_command.cpp
 )
 target_include_directories(shotpaint PRIVATE cli)
 target_link_libraries(shotpaint PRIVATE shotpaint_geometry shotpaint_curve_files shotpaint_occt_curves
-  shotpaint_brep shotpaint_bodies shotpaint_mesh_split shotpaint_render
+  shotpaint_brep shotpaint_bodies shotpaint_mesh_split shotpaint_render shotpaint_haptics
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS shotpaint RUNTIME DESTINATION bin)

@@ -16,7 +16,9 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           libcgal-dev
           # The main job's pictures are rendered by POV-Ray (run as a program);
           # the render tests decode PNGs with zlib.
-          povray zlib1g-dev)
+          povray zlib1g-dev
+          # Haptic devices (Novint Falcon, SpaceMouse) are driven over libusb.
+          libusb-1.0-0-dev)
 if [ "$profile" = test ]; then
   # PrusaSlicer opens our 3MF and FreeCAD our STEP (its GUI under Xvfb);
   # occt-misc ships the real STEP/IGES/BRep parts the CAD tests read

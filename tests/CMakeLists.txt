@@ -37,11 +37,32 @@ file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 include(GoogleTest)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(haptics_tests
+  haptics/falcon_device_test.cpp
+  haptics/falcon_protocol_test.cpp
+  haptics/force_shading_test.cpp
+  haptics/haptic_loop_test.cpp
+  haptics/loop_timing_test.cpp
+  haptics/paint_loop_test.cpp
+  haptics/proxy_renderer_test.cpp
+  haptics/simulated_device_test.cpp
+  haptics/spacemouse_test.cpp
+  haptics/spsc_ring_test.cpp
+  haptics/stylus_paths_test.cpp
+  haptics/triple_buffer_test.cpp
+)
+target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(haptics_tests PRIVATE shotpaint_haptics GTest::gtest_main)
+target_compile_definitions(haptics_tests PRIVATE
+  SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
+  SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+gtest_discover_tests(haptics_tests DISCOVERY_TIMEOUT 60)
+
 # Command-line tests drive the real `shotpaint` binary (and PrusaSlicer where
 # installed) with Debian's Python.
 if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
   add_test(NAME cli_tests
-    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli test_demo_cli
+    COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli test_demo_cli test_haptics_cli
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set_tests_properties(cli_tests PROPERTIES
     ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"

@@ -10,6 +10,7 @@ void add_paint_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_boundary_command(CLI::App& app);
+void add_haptics_command(CLI::App& app);
 void add_trim_command(CLI::App& app);
 void add_split_command(CLI::App& app);
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   shotpaint::cli::add_boundary_command(app);
   shotpaint::cli::add_trim_command(app);
   shotpaint::cli::add_split_command(app);
+  shotpaint::cli::add_haptics_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -94,8 +94,9 @@ ParsedLine parse_line(const std::string& text, const LineContext& context) {
   if (!object.is_object()) context.fail("expected a JSON object");
   for (const auto& item : object.items()) {
     const std::string& key = item.key();
-    if (key != "stroke" && key != "t" && key != "p" && key != "r" && key != "m" && key != "n") {
-      context.fail("unknown field \"" + key + "\" (expected stroke, t, p, r, m, n)");
+    if (key != "stroke" && key != "t" && key != "p" && key != "r" && key != "m" && key != "n" &&
+        key != "f" && key != "b") {
+      context.fail("unknown field \"" + key + "\" (expected stroke, t, p, r, m, n, f, b)");
     }
   }
   for (const char* key : {"stroke", "p", "r", "m"}) {
@@ -118,6 +119,12 @@ ParsedLine parse_line(const std::string& text, const LineContext& context) {
     const double largest = direction.cwiseAbs().maxCoeff();
     if (largest == 0.0) context.fail("force direction \"n\" must not be zero");
     sample.force_direction = (direction / largest).normalized();
+  }
+  // A haptic session's record of the tick each sample came from: checked,
+  // not used for painting.
+  if (object.contains("f")) vector3(object["f"], "f", context);
+  if (object.contains("b") && !(object["b"].is_number_unsigned() && object["b"].get<std::uint64_t>() <= 0xFFFFFFFFu)) {
+    context.fail("buttons \"b\" must be a whole number 0..4294967295, got " + object["b"].dump());
   }
   return parsed;
 }

@@ -83,6 +83,17 @@ TEST(StrokeFileRead, ExtremeForceDirectionsStillNormalise) {
   EXPECT_LT((*strokes[0].samples[1].force_direction - Vec3(1, -1, 0).normalized()).norm(), 1e-15);
 }
 
+TEST(StrokeFileRead, HapticSessionFieldsAreAccepted) {
+  const auto path = write_text("session.jsonl",
+                               R"({"stroke": 3, "t": 0.25, "p": [1, 2, 3], "r": 0.5, "m": 2, "f": [0, 0, 1.5], "b": 1})"
+                               "\n");
+  const std::vector<Stroke> strokes = read_strokes_jsonl(path);
+  ASSERT_EQ(strokes.size(), 1u);
+  ASSERT_EQ(strokes[0].samples.size(), 1u);
+  EXPECT_EQ(strokes[0].samples[0].position, Vec3(1, 2, 3));
+  EXPECT_EQ(strokes[0].samples[0].material, 2);
+}
+
 TEST(StrokeFileRead, EmptyFileHasNoStrokes) {
   EXPECT_TRUE(read_strokes_jsonl(write_text("strokes_empty.jsonl", "\n\n")).empty());
 }
@@ -178,6 +189,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadLine{"unknown_field",
                 with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "q": 2})", 2), 2,
                 "unknown field \"q\""},
+        BadLine{"session_force_short",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "f": [0, 1]})", 2), 2,
+                "\"f\" must be a list of 3 numbers"},
+        BadLine{"session_buttons_negative",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "b": -1})", 3), 3,
+                "buttons \"b\""},
+        BadLine{"session_buttons_fraction",
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "b": 0.5})", 1), 1,
+                "whole number"},
         BadLine{"time_decreases",
                 std::string(R"({"stroke": 0, "t": 1.0, "p": [0, 0, 0], "r": 1, "m": 1})") + "\n" +
                     R"({"stroke": 0, "t": 0.5, "p": [0, 0, 0], "r": 1, "m": 1})" + "\n",

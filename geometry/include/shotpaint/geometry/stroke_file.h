@@ -1,7 +1,9 @@
 // Stroke sessions as JSON Lines, one sample per line:
 //   {"stroke": 0, "t": 0.0, "p": [x, y, z], "r": 2.0, "m": 1, "n": [nx, ny, nz]}
 // "n" (the force direction) is optional. Consecutive lines with the same
-// "stroke" value form one stroke.
+// "stroke" value form one stroke. A session recorded by `shotpaint haptics
+// run` adds "f" (the force sent that tick, newtons) and "b" (the buttons
+// held, a bit mask): checked, not used for painting.
 #pragma once
 
 #include <filesystem>
