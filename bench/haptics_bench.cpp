@@ -20,8 +20,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kSteps = 20000;
 
-// Device points a little under the surface along a smooth walk, and the
-// velocities between them, at 1 kHz.
+// Device points coming down onto the surface and then a little under it
+// along a smooth walk, and the velocities between them, at 1 kHz.
 struct Path {
   std::vector<Vec3> points, velocities;
 };
@@ -39,7 +39,9 @@ Path pressing_walk(const TriangleMesh& mesh, const TriangleBvh& bvh, double diag
     const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]])
                        .cross(mesh.positions[t[2]] - mesh.positions[t[0]])
                        .normalized();
-    p.points.push_back(on - depth * n);
+    // Down from above onto the surface over the first 100 ticks, then pressing.
+    const double offset = k < 100 ? depth * (1.0 - 2.0 * k / 100.0) : -depth;
+    p.points.push_back(on + offset * n);
     p.velocities.push_back((on - last) * 1000.0);
     last = on;
   }

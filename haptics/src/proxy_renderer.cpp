@@ -292,22 +292,29 @@ ProxyResult ProxyRenderer::step(const Vec3& device_point, const Vec3& device_vel
   const double r = options_.tool_radius + skin_;
   if (!started_) {
     const SurfaceHit hit = surface_->closest_point(device_point);
-    if (signed_distance(device_point, hit) >= r) {
+    const double clearance = signed_distance(device_point, hit);
+    if (clearance >= r) {
       started_ = true;
       return free_result(device_point);
     }
-    // Starting inside: pushing the hand out at once would jolt it (and behind
-    // an open scan "inside" is a whole half-space), so the surface only
-    // becomes solid once the device has come out.
     Placement nearest;
     settle(hit.point + r * outward(device_point, hit), nearest);
-    ProxyResult held;
-    held.proxy = nearest.point;
-    held.surface_point = nearest.hit.point;
-    held.held_off = true;
-    return held;
-  }
-  if (!contact_) {
+    if (clearance < 0.0) {
+      // Starting inside the part: pushing the hand out at once would jolt it
+      // (and behind an open scan "inside" is a whole half-space), so the
+      // surface only becomes solid once the device has come out.
+      ProxyResult held;
+      held.proxy = nearest.point;
+      held.surface_point = nearest.hit.point;
+      held.held_off = true;
+      return held;
+    }
+    // Outside the part but within the tool's reach: touching from the start.
+    started_ = true;
+    place(nearest);
+    contact_ = true;
+    sliding_ = false;
+  } else if (!contact_) {
     Placement stop;
     if (!sweep(proxy_, device_point, stop)) return free_result(device_point);
     place(stop);

@@ -35,7 +35,9 @@ std::vector<Waypoint> stroke_across_top(const TriangleBvh& surface, const Worksp
     throw InvalidInputError("stylus path: the stroke must last a positive time");
   }
   const Box3 box = bounding_box(surface.mesh());
-  const double above = box.max.z() + box.diagonal();
+  // Just above the bounds, so that the nearest surface point is the one
+  // below the probe rather than the highest point of the model.
+  const double above = box.max.z() + 0.02 * box.diagonal();
   constexpr int kPoints = 50;
   std::vector<Waypoint> path;
   for (int k = 0; k <= kPoints; ++k) {

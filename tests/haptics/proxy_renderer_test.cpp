@@ -578,6 +578,20 @@ TEST(ProxyRenderer, ResetForgetsTheContact) {
   EXPECT_LT((back.force - Vec3(0, 0, kK * 0.04)).norm(), 1e-6);
 }
 
+TEST(ProxyRenderer, StartingWithinTheToolsReachTouchesAtOnce) {
+  const TriangleMesh grid = test::flat_grid(8, 2.0);
+  ProxyRenderer r(grid, frictionless(0.1));
+  // Above the part but 0.04 inside the tool's reach: contact from the first step.
+  const ProxyResult first = r.step(Vec3(1.2, 0.7, 0.06), Vec3::Zero(), 1e-3);
+  EXPECT_FALSE(first.held_off);
+  ASSERT_TRUE(first.contact);
+  EXPECT_LT((first.force - Vec3(0, 0, kK * 0.04)).norm(), 1e-6);
+  EXPECT_NEAR(first.proxy.z(), 0.1, 1e-8);
+  // Inside the part: held off, even though the tool would reach out of it.
+  r.reset();
+  EXPECT_TRUE(r.step(Vec3(1.2, 0.7, -0.01), Vec3::Zero(), 1e-3).held_off);
+}
+
 TEST(ProxyRenderer, NonFiniteInputGivesZeroForceAndResets) {
   const TriangleMesh grid = test::flat_grid(4, 2.0);
   ProxyRenderer r(grid, frictionless());

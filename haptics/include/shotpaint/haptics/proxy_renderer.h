@@ -55,8 +55,8 @@ struct ProxyResult {
   double normal_force = 0.0;  // F_N = K depth, newtons
   bool contact = false;
   bool sliding = false;  // the proxy moved under kinetic friction this step
-  // Started or reset with the device inside: no force until it comes out;
-  // `proxy` is then the nearest admissible point.
+  // Started or reset with the device inside the part: no force until it
+  // comes out; `proxy` is then the nearest admissible point.
   bool held_off = false;
 };
 
@@ -89,8 +89,8 @@ struct ProxyResult {
 // at the contact for a point tool, eq. 11 over the tool sphere centred at the
 // contact for a sphere tool; see ShadedNormals, creases stay sharp) and its
 // tangential (friction) part is turned with it, so the direction has no
-// jumps across smooth edges while the magnitude follows the real geometry. The proxy itself always moves on the real
-// geometry (queries go to the original mesh, which subdivision never moves).
+// jumps across smooth edges while the magnitude follows the real geometry. The proxy itself always
+// moves on the real geometry (queries go to the original mesh, which subdivision never moves).
 class ProxyRenderer {
  public:
   // Borrows `mesh` and `surface` (a TriangleBvh built over that mesh); both
@@ -108,9 +108,10 @@ class ProxyRenderer {
   // and returns the force for `device_velocity` (model units per second).
   // dt_s (>= 0) is the tick length; it only feeds contact_time_s(). A
   // non-finite input resets the renderer and returns zero force. After
-  // construction or reset(), while the device is inside the mesh, there is no
-  // force (held_off): the surface becomes solid once the device has come
-  // out. Tick-safe: no allocation, locks or I/O; cost a handful of coherent
+  // construction or reset(), while the device point is inside the part, there
+  // is no force (held_off): the surface becomes solid once the device has
+  // come out (outside the part but within tool_radius it is in contact at
+  // once). Tick-safe: no allocation, locks or I/O; cost a handful of coherent
   // closest-point queries (p50 1-3 us, p99 4-11 us on the 69k bunny here).
   ProxyResult step(const Vec3& device_point, const Vec3& device_velocity, double dt_s);
 
