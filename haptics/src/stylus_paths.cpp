@@ -11,8 +11,8 @@ void check(const StylusPathOptions& o) {
       throw InvalidInputError("stylus path: the press depth, lift height and approach time must be positive");
     }
   }
-  if (!(o.dwell_s >= 0.0) || !std::isfinite(o.dwell_s)) {
-    throw InvalidInputError("stylus path: the dwell time must not be negative");
+  if (!(o.dwell_s >= 0.0) || !std::isfinite(o.dwell_s) || !(o.pass_s > 0.0) || !std::isfinite(o.pass_s)) {
+    throw InvalidInputError("stylus path: the dwell time must not be negative, a pass must take some time");
   }
 }
 
@@ -38,10 +38,14 @@ std::vector<Waypoint> stroke_across_top(const TriangleBvh& surface, const Worksp
   // Just above the bounds, so that the nearest surface point is the one
   // below the probe rather than the highest point of the model.
   const double above = box.max.z() + 0.02 * box.diagonal();
-  constexpr int kPoints = 50;
+  // Back and forth, a pass every pass_s seconds (at least one pass).
+  const int passes = std::max(1, int(std::lround(stroke_s / o.pass_s)));
+  const int kPoints = 50 * passes;
   std::vector<Waypoint> path;
   for (int k = 0; k <= kPoints; ++k) {
-    const double u = 0.1 + 0.8 * k / kPoints;
+    // Pass k / 50, a fiftieth of the way per point; odd passes come back.
+    const double along = double(k % 50) / 50.0;
+    const double u = 0.1 + 0.8 * ((k / 50) % 2 == 0 ? along : 1.0 - along);
     const Vec3 probe(box.min.x() + u * (box.max.x() - box.min.x()), 0.5 * (box.min.y() + box.max.y()), above);
     Vec3 p;
     const Vec3 n = normal_near(surface, probe, &p);

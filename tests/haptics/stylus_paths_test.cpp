@@ -37,8 +37,23 @@ TEST(StylusPaths, AStrokeAcrossTheTopPressesIntoItAndLifts) {
     EXPECT_GE(p.x(), 4.0 - 1e-9);
     EXPECT_LE(p.x(), 36.0 + 1e-9);
   }
-  EXPECT_EQ(pressed, 52u);  // 51 along the stroke, and the dwell at its end
+  EXPECT_EQ(pressed, 52u);  // 51 along the stroke (one 2 s pass), and the dwell at its end
   EXPECT_THROW(stroke_across_top(bvh, mapping, 0.0, o), InvalidInputError);
+  // Longer strokes go back and forth, a pass every 2 s.
+  const std::vector<Waypoint> three = stroke_across_top(bvh, mapping, 6.0, o);
+  ASSERT_TRUE(sorted(three));
+  std::vector<double> turns;  // x where the pressed path turns round
+  for (std::size_t k = 2; k < three.size(); ++k) {
+    if (three[k].buttons == 0 || three[k - 1].buttons == 0 || three[k - 2].buttons == 0) continue;
+    const double a = mapping.to_model(three[k - 2].position_m).x();
+    const double b = mapping.to_model(three[k - 1].position_m).x();
+    const double c = mapping.to_model(three[k].position_m).x();
+    if ((b - a) * (c - b) < 0.0) turns.push_back(b);
+  }
+  ASSERT_EQ(turns.size(), 2u);
+  EXPECT_NEAR(turns[0], 36.0, 1e-9);
+  EXPECT_NEAR(turns[1], 4.0, 1e-9);
+  EXPECT_NEAR(mapping.to_model(three[three.size() - 3].position_m).x(), 36.0, 1e-9);
 }
 
 TEST(StylusPaths, AReplayFollowsTheSamplesAndLiftsBetweenStrokes) {

@@ -20,11 +20,13 @@ struct StylusPathOptions {
   // Held at a stroke's last point before lifting, so that the hand, which
   // lags its target, gets there too.
   double dwell_s = 0.15;
+  double pass_s = 2.0;  // stroke_across_top: one pass across the model this long
   std::uint32_t paint_buttons = 1;
 };
 
-// One stroke across the top of the model (largest z), along x through the
-// middle in y, from 10% to 90% of the bounds, lasting `stroke_s` seconds.
+// One stroke over the top of the model (largest z), along x through the
+// middle in y, from 10% to 90% of the bounds and back, a pass every
+// pass_s, lasting `stroke_s` seconds.
 // Throws InvalidInputError for a non-positive duration or bad options.
 std::vector<Waypoint> stroke_across_top(const TriangleBvh& surface, const WorkspaceMapping& mapping,
                                         double stroke_s, const StylusPathOptions& options = {});
