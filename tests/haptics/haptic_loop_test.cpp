@@ -41,7 +41,7 @@ class FixedModel : public TickModel {
  public:
   explicit FixedModel(Vec3 force, std::uint64_t stall_at = UINT64_MAX) : force_(force), stall_at_(stall_at) {}
   Vec3 tick(const DeviceState& state, double, ContactEvent& event) override {
-    if (event.tick == stall_at_) std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    if (event.tick == stall_at_) std::this_thread::sleep_for(std::chrono::milliseconds(120));
     event.contact = true;
     event.tool = state.position_m;
     return force_;
@@ -126,15 +126,15 @@ TEST(HapticLoop, AnUnpluggedDeviceStopsTheLoopAndSaysSo) {
 
 TEST(HapticLoop, TheWatchdogStopsALoopThatFallsBehind) {
   RecordingDevice device;
-  FixedModel model(Vec3(1.0, 0.0, 0.0), /*stall_at=*/20);  // one tick takes 30 ms
+  FixedModel model(Vec3(1.0, 0.0, 0.0), /*stall_at=*/20);  // one tick takes 120 ms
   LoopOptions o = short_run(2.0);
-  o.watchdog_ms = 10.0;
+  o.watchdog_ms = 60.0;  // far above what a loaded test machine adds, far below the stall
   HapticLoop loop(device, model, o);
   loop.start();
   const LoopReport r = loop.wait();
   EXPECT_TRUE(r.faulted);
   EXPECT_NE(r.stop_reason.find("missed its deadlines"), std::string::npos) << r.stop_reason;
-  EXPECT_EQ(r.ticks, 21u);  // ticks 0..20; the next one woke 30 ms late
+  EXPECT_EQ(r.ticks, 21u);  // ticks 0..20; the next one woke 120 ms late
   EXPECT_EQ(device.forces_.back(), Vec3::Zero());
 }
 
