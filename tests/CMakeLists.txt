@@ -50,6 +50,7 @@ add_executable(haptics_tests
   haptics/spsc_ring_test.cpp
   haptics/stylus_paths_test.cpp
   haptics/triple_buffer_test.cpp
+  haptics/workspace_mapping_test.cpp
 )
 target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(haptics_tests PRIVATE shotpaint_haptics GTest::gtest_main)
