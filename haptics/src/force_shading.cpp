@@ -10,6 +10,7 @@ namespace shotpaint::haptics {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 8;
+constexpr std::uint32_t kMomentsFrom = 64;  // subtrees this large keep their moments
 constexpr int kStackSize = 64;  // a median-split tree over < 2^32 vertices is under 32 deep
 
 void check_indices(const TriangleMesh& mesh, const char* who) {
@@ -207,7 +208,41 @@ std::uint32_t ShadedNormals::build(std::uint32_t begin, std::uint32_t end) {
   const std::uint32_t right = build(mid, end);
   nodes_[index].first = right;
   nodes_[index].count = 0;
+  if (end - begin >= kMomentsFrom) {
+    Moments m;
+    m.origin = 0.5 * (box.min + box.max);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const std::uint32_t v = order_[i];
+      const Vec3& n = normals_[v];
+      const Vec3 y = mesh_.positions[v] - m.origin;
+      const double y2 = y.squaredNorm();
+      const Eigen::Matrix3d yy = y * y.transpose();
+      m.s0 += n;
+      m.s1 += n * y.transpose();
+      m.s2 += y2 * n;
+      for (int k = 0; k < 3; ++k) m.m[std::size_t(k)] += n[k] * yy;
+      m.s3 += y2 * n * y.transpose();
+      m.s4 += y2 * y2 * n;
+    }
+    nodes_[index].moments = static_cast<std::uint32_t>(moments_.size());
+    moments_.push_back(m);
+  }
   return index;
+}
+
+// Sum over the subtree of (smooth) q_v^2 / r^4 n_v, q_v = r^2 - |x_v - c|^2,
+// expanded in the moments: with y about the origin and d = c - origin,
+// q = A + 2 y.d - |y|^2, A = r^2 - |d|^2, so
+// sum n q^2 = A^2 s0 + 4 [d^T m_i d] + s4 + 4 A s1 d - 2 A s2 - 4 s3 d.
+Vec3 ShadedNormals::weighted_sum(const Moments& m, const Vec3& centre, double r2, bool smooth) const {
+  if (!smooth) return m.s0;
+  const Vec3 d = centre - m.origin;
+  const double a = r2 - d.squaredNorm();
+  Vec3 quadratic;
+  for (int k = 0; k < 3; ++k) quadratic[k] = d.dot(m.m[std::size_t(k)] * d);
+  const Vec3 sum = a * a * m.s0 + 4.0 * quadratic + m.s4 + 4.0 * a * (m.s1 * d) - 2.0 * a * m.s2 -
+                   4.0 * (m.s3 * d);
+  return sum / (r2 * r2);
 }
 
 Vec3 ShadedNormals::at(const SurfaceHit& hit) const {
@@ -234,6 +269,15 @@ Vec3 ShadedNormals::in_sphere(const SurfaceHit& contact, double radius) const {
     const std::uint32_t index = stack[--top];
     const Node& node = nodes_[index];
     if (box_distance_squared(node.box, centre) >= r2) continue;
+    if (node.moments != 0xFFFFFFFFu) {
+      // The box's farthest corner from the centre inside the sphere: every
+      // vertex below counts, and the moments give their sum.
+      const Vec3 far = (node.box.min - centre).cwiseAbs().cwiseMax((node.box.max - centre).cwiseAbs());
+      if (far.squaredNorm() < r2) {
+        sum += weighted_sum(moments_[node.moments], centre, r2, smooth);
+        continue;
+      }
+    }
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const std::uint32_t v = order_[i];
@@ -254,7 +298,8 @@ Vec3 ShadedNormals::in_sphere(const SurfaceHit& contact, double radius) const {
 
 std::size_t ShadedNormals::memory_bytes() const {
   return (normals_.capacity() + corner_normals_.capacity()) * sizeof(Vec3) +
-         nodes_.capacity() * sizeof(Node) + order_.capacity() * sizeof(std::uint32_t);
+         nodes_.capacity() * sizeof(Node) + moments_.capacity() * sizeof(Moments) +
+         order_.capacity() * sizeof(std::uint32_t);
 }
 
 }  // namespace shotpaint::haptics

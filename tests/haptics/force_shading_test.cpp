@@ -259,6 +259,33 @@ TEST(ForceShading, SphereAverageMatchesBruteForce) {
   EXPECT_GT(nonempty, 150);
 }
 
+TEST(ForceShading, SmoothSphereAverageMatchesBruteForce) {
+  // Large tools take whole subtrees by their moments: the sum must be the
+  // one vertex by vertex.
+  const TriangleMesh s = test::sphere(5);
+  const TriangleBvh bvh(s);
+  const ShadedNormals smooth(s);
+  const std::vector<Vec3>& vn = smooth.vertex_normals();
+  std::uint64_t state = 777;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  double worst = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vec3 dir = Vec3(next() - 0.5, next() - 0.5, next() - 0.5).normalized();
+    const double radius = 0.02 + 0.9 * next();
+    const SurfaceHit contact = bvh.closest_point(1.3 * dir);
+    Vec3 sum = smooth.at(contact);
+    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+      const double d2 = (s.positions[v] - contact.point).squaredNorm();
+      if (d2 < radius * radius) sum += std::pow(1.0 - d2 / (radius * radius), 2) * vn[v];
+    }
+    worst = std::max(worst, (smooth.in_sphere(contact, radius) - sum.normalized()).norm());
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
 // Largest change of the sphere-tool normal between consecutive contacts
 // along a great circle of sphere(3).
 double largest_step_deg(const ShadedNormals& shaded, const TriangleBvh& bvh, double radius,

@@ -83,7 +83,10 @@ class ShadedNormals {
   // over is centred at contact.point. Returns a unit normal (the eq. 10 one
   // when no vertex counts, or radius is 0). Precondition: contact.found(),
   // radius >= 0. Tick-safe: the tree walk uses a fixed stack and sums as it
-  // goes (no scratch list); cost O(log V + vertices in the sphere's box).
+  // goes (no scratch list). A subtree of 64 vertices or more lying wholly
+  // inside the sphere adds its precomputed moments instead of its vertices,
+  // so the cost is O(log V + vertices near the sphere's surface), not of all
+  // the vertices inside it.
   Vec3 in_sphere(const SurfaceHit& contact, double radius) const;
 
   // One normal per vertex over all its triangles (vertex_normals()); eq. 11 averages these.
@@ -98,15 +101,32 @@ class ShadedNormals {
     Box3 box;
     std::uint32_t first;  // leaf: first index into order_; inner: right child (left is next)
     std::uint32_t count;  // leaf: vertex count; inner: 0
+    std::uint32_t moments = 0xFFFFFFFFu;  // index into moments_, for larger subtrees
+  };
+  // Sums over a subtree's vertices of n_v times powers of y = x_v - origin,
+  // enough to evaluate the smooth eq. 11 weight (1 - |x - c|^2 / r^2)^2
+  // summed over the subtree for any centre c in one go, when the subtree
+  // lies wholly inside the tool sphere.
+  struct Moments {
+    Vec3 origin = Vec3::Zero();
+    Vec3 s0 = Vec3::Zero();                  // sum n
+    Eigen::Matrix3d s1 = Eigen::Matrix3d::Zero();  // sum n y^T
+    Vec3 s2 = Vec3::Zero();                  // sum n |y|^2
+    std::array<Eigen::Matrix3d, 3> m{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
+                                     Eigen::Matrix3d::Zero()};  // sum n_i y y^T
+    Eigen::Matrix3d s3 = Eigen::Matrix3d::Zero();  // sum n |y|^2 y^T
+    Vec3 s4 = Vec3::Zero();                  // sum n |y|^4
   };
   void build_corner_normals();
   std::uint32_t build(std::uint32_t begin, std::uint32_t end);
+  Vec3 weighted_sum(const Moments& m, const Vec3& centre, double r2, bool smooth) const;
 
   const TriangleMesh& mesh_;
   ShadingOptions options_;
   std::vector<Vec3> normals_;
   std::vector<Vec3> corner_normals_;
   std::vector<Node> nodes_;
+  std::vector<Moments> moments_;
   std::vector<std::uint32_t> order_;  // vertices with a normal, grouped by leaf
 };
 
