@@ -120,8 +120,12 @@ std::vector<std::uint8_t> boot_table() {
   return fw;
 }
 
+// In a folder of the running test's own: ctest runs the tests of this file
+// in parallel, and one test rewriting another's firmware file while it is
+// being read made it look empty.
 fs::path write_scratch(const std::string& name, const std::vector<std::uint8_t>& bytes) {
-  const fs::path dir = fs::path(SHOTPAINT_TEST_TMP) / "falcon";
+  const fs::path dir = fs::path(SHOTPAINT_TEST_TMP) / "falcon" /
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   const fs::path path = dir / name;
   std::ofstream(path, std::ios::binary | std::ios::trunc)
