@@ -60,7 +60,7 @@ void run_list() {
 
 struct RunArgs {
   std::string model, device = "sim", firmware, record, replay, report, output;
-  std::string duration = "3", radius, material = "1", watchdog = "5", rate = "1000";
+  std::string duration = "3", radius, material = "1", watchdog = "5", rate = "1000", zoom = "1";
   bool no_realtime = false;
 };
 
@@ -123,6 +123,7 @@ void run_haptics(const RunArgs& a) {
   const double duration = positive_number("--duration", a.duration);
   const double rate = positive_number("--rate", a.rate);
   const double watchdog = positive_number("--watchdog-ms", a.watchdog);
+  const double zoom = positive_number("--zoom", a.zoom);
   const double material_number = parse_number("--material", a.material);
   if (!(material_number >= 1 && material_number < kMaterialCount) || material_number != std::floor(material_number)) {
     throw InvalidInputError("--material: must be a paint, 1.." + std::to_string(kMaterialCount - 1) +
@@ -154,10 +155,12 @@ void run_haptics(const RunArgs& a) {
   SimulatedDevice* simulated = nullptr;
   // A first guess of the workspace, for the device's reach.
   mapping = fit_workspace(bounding_box(mesh), 0.04);
+  mapping.zoom = zoom;
   std::unique_ptr<HapticDevice> device =
       open_device(a, tick_s, part.mesh->surface(), mapping, radius, std::max(0.1, duration - 1.0), &simulated);
   const DeviceCapabilities& caps = device->capabilities();
   mapping = fit_workspace(bounding_box(mesh), caps.workspace_radius_m > 0.0 ? caps.workspace_radius_m : 0.04);
+  mapping.zoom = zoom;
 
   ProxyOptions proxy;
   // Half the device's stiffness: firm, and well inside what it can render stably.
@@ -250,6 +253,10 @@ void add_haptics_command(CLI::App& app) {
   run->add_option("--radius", args->radius, "Brush radius, model units (default 2% of the model's size)");
   run->add_option("--material", args->material, "Paint material, 1..15")->capture_default_str();
   run->add_option("--rate", args->rate, "Force loop rate, Hz")->capture_default_str();
+  run->add_option("--zoom", args->zoom,
+                  "Zoom in on the model: hand motion scaled down and the surface's stiffness up "
+                  "by this factor")
+      ->capture_default_str();
   run->add_option("--watchdog-ms", args->watchdog,
                   "Stop (zero force) when a tick is later than this")->capture_default_str();
   run->add_flag("--no-realtime", args->no_realtime, "Do not ask for real-time priority");

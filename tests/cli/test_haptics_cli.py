@@ -96,6 +96,21 @@ class HapticsCliTest(unittest.TestCase):
         self.assertAlmostEqual(min(p[0] for p in second), min(p[0] for p in first), delta=2.0)
         self.assertAlmostEqual(max(p[0] for p in second), max(p[0] for p in first), delta=2.0)
 
+    def test_zooming_in_makes_the_same_press_feel_stiffer(self):
+        # The simulated hand aims the same model depth under the surface; at
+        # zoom 2 that is twice the hand motion against the same device
+        # stiffness, so the wall pushes back about twice as hard.
+        def mean_push(zoom):
+            session = self.path("z%s.jsonl" % zoom)
+            self.haptics_run("--duration", "2", "--radius", "2", "--zoom", zoom, "--record", session)
+            with open(session) as f:
+                pushes = [json.loads(l)["f"][2] for l in f]
+            self.assertGreater(len(pushes), 20)
+            return sum(pushes) / len(pushes)
+        one, two = mean_push("1"), mean_push("2")
+        self.assertGreater(two / one, 1.6)
+        self.assertLess(two / one, 2.4)
+
     def test_an_absent_device_falls_back_to_the_simulated_one(self):
         r = self.haptics_run("--duration", "0.3", device="falcon")
         self.assertIn("firmware", r.stderr)
@@ -108,7 +123,8 @@ class HapticsCliTest(unittest.TestCase):
         for args, fragment in [(["--duration", "0"], "--duration"), (["--duration", "nan"], "--duration"),
                                (["--material", "0"], "--material"), (["--material", "16"], "--material"),
                                (["--radius", "-1"], "--radius"), (["--device", "joystick"], "--device"),
-                               (["--rate", "0"], "--rate")]:
+                               (["--rate", "0"], "--rate"), (["--zoom", "0"], "--zoom"),
+                               (["--zoom", "-2"], "--zoom")]:
             with self.subTest(args=args):
                 r = run("haptics", "run", self.box, "-o", out, *args)
                 self.assertNotEqual(r.returncode, 0)
