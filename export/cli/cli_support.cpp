@@ -27,11 +27,7 @@ std::string lower_extension(const std::filesystem::path& p) {
 }
 
 void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  write_file_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw IoError(tmp.string() + ": cannot write");
-  });
+  write_bytes_atomically(path, text);
 }
 
 LoadedPart load_part(const std::filesystem::path& path, const BrushOptions& options) {

@@ -72,11 +72,18 @@ double positive_number(const std::string& option, const std::string& text) {
   return x;
 }
 
+// The model fitted into a device's workspace, at `zoom`.
+WorkspaceMapping mapping_for(const TriangleMesh& mesh, const DeviceCapabilities& caps, double zoom) {
+  WorkspaceMapping m =
+      fit_workspace(bounding_box(mesh), caps.workspace_radius_m > 0.0 ? caps.workspace_radius_m : 0.04);
+  m.zoom = zoom;
+  return m;
+}
+
 // The device asked for, or the simulated one with a message when it cannot
 // be had (absent, busy, no firmware).
 std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s, const TriangleBvh& surface,
-                                          const WorkspaceMapping& mapping, double radius,
-                                          double stroke_s, SimulatedDevice** simulated) {
+                                          double zoom, double radius, double stroke_s) {
   if (a.device != "sim" && a.device != "falcon" && a.device != "spacemouse" && a.device != "openhaptics") {
     throw InvalidInputError("--device: \"" + a.device + "\" is none of sim, falcon, spacemouse, openhaptics");
   }
@@ -102,17 +109,17 @@ std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s, const
   } catch (const DeviceError& e) {
     std::cerr << "haptics: " << a.device << ": " << e.what() << "; using the simulated device\n";
   }
+  SimulatedOptions o;
+  o.tick_s = tick_s;
+  // The path is in the device's frame: the mapping must be the one the run uses.
+  const WorkspaceMapping mapping = mapping_for(surface.mesh(), o.capabilities, zoom);
   StylusPathOptions path;
   path.press_depth = 0.5 * radius;
   path.lift_height = 2.0 * radius;
   std::vector<Waypoint> waypoints =
       a.replay.empty() ? stroke_across_top(surface, mapping, stroke_s, path)
                        : replay_path(read_strokes_jsonl(a.replay), surface, mapping, path);
-  SimulatedOptions o;
-  o.tick_s = tick_s;
-  auto device = std::make_unique<SimulatedDevice>(std::move(waypoints), o);
-  *simulated = device.get();
-  return device;
+  return std::make_unique<SimulatedDevice>(std::move(waypoints), o);
 }
 
 nlohmann::json percentiles_json(const Percentiles& p) {
@@ -151,16 +158,10 @@ void run_haptics(const RunArgs& a) {
   const double radius = a.radius.empty() ? 0.02 * diagonal : positive_number("--radius", a.radius);
   const double tick_s = 1.0 / rate;
 
-  WorkspaceMapping mapping;
-  SimulatedDevice* simulated = nullptr;
-  // A first guess of the workspace, for the device's reach.
-  mapping = fit_workspace(bounding_box(mesh), 0.04);
-  mapping.zoom = zoom;
   std::unique_ptr<HapticDevice> device =
-      open_device(a, tick_s, part.mesh->surface(), mapping, radius, std::max(0.1, duration - 1.0), &simulated);
+      open_device(a, tick_s, part.mesh->surface(), zoom, radius, std::max(0.1, duration - 1.0));
   const DeviceCapabilities& caps = device->capabilities();
-  mapping = fit_workspace(bounding_box(mesh), caps.workspace_radius_m > 0.0 ? caps.workspace_radius_m : 0.04);
-  mapping.zoom = zoom;
+  const WorkspaceMapping mapping = mapping_for(mesh, caps, zoom);
 
   ProxyOptions proxy;
   // Half the device's stiffness: firm, and well inside what it can render stably.

@@ -1,6 +1,7 @@
 #include "shotpaint/geometry/atomic_file.h"
 
 #include <atomic>
+#include <fstream>
 #include <string>
 #include <system_error>
 #include <unistd.h>
@@ -32,6 +33,16 @@ void write_file_atomically(const std::filesystem::path& target,
     fs::remove(temporary, ec);
     throw IoError(target.string() + ": cannot write: " + ec.message());
   }
+}
+
+void write_bytes_atomically(const std::filesystem::path& target, std::string_view bytes) {
+  write_file_atomically(target, [&](const std::filesystem::path& temporary) {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw IoError(target.string() + ": cannot open for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw IoError(target.string() + ": cannot write");
+  });
 }
 
 }  // namespace shotpaint

@@ -1,7 +1,6 @@
 #include "shotpaint/geometry/colored_obj.h"
 
 #include <charconv>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -16,15 +15,6 @@ void put_number(std::string& out, double x) {
   char text[32];
   const auto end = std::to_chars(text, text + sizeof text, x).ptr;
   out.append(text, end);
-}
-
-void write_text(const std::filesystem::path& path, const std::string& data) {
-  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    std::ofstream out(temporary, std::ios::binary);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.close();
-    if (!out) throw IoError(path.string() + ": cannot write");
-  });
 }
 
 }  // namespace
@@ -67,8 +57,8 @@ void write_colored_obj(const std::filesystem::path& path, const LeafMesh& leaves
       obj += '\n';
     }
   }
-  write_text(library, mtl);
-  write_text(path, obj);
+  write_bytes_atomically(library, mtl);
+  write_bytes_atomically(path, obj);
 }
 
 }  // namespace shotpaint

@@ -2,7 +2,6 @@
 
 #include <bit>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include "shotpaint/geometry/atomic_file.h"
@@ -53,12 +52,7 @@ void write_colored_ply(const std::filesystem::path& path, const LeafMesh& leaves
     for (std::uint8_t c : materials.at(m).rgb) data.push_back(static_cast<char>(c));
     data.push_back(static_cast<char>(m));
   }
-  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    std::ofstream out(temporary, std::ios::binary);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.close();
-    if (!out) throw IoError(path.string() + ": cannot write");
-  });
+  write_bytes_atomically(path, data);
 }
 
 }  // namespace shotpaint

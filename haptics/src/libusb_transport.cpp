@@ -10,18 +10,11 @@
 #include <utility>
 
 #include "shotpaint/haptics/device.h"
+#include "shotpaint/haptics/usb_ids.h"
 
 namespace shotpaint::haptics {
 namespace {
 
-constexpr std::uint16_t kFalconVendor = 0x0403;
-constexpr std::uint16_t kFalconProduct = 0xcb48;
-constexpr std::uint16_t kLogitechVendor = 0x046d;
-constexpr std::uint16_t kLogitechSpaceMouseFirst = 0xc603;
-constexpr std::uint16_t kLogitechSpaceMouseLast = 0xc62b;
-constexpr std::uint16_t k3DconnexionVendor = 0x256f;
-constexpr std::uint16_t k3DconnexionSpaceMouseFirst = 0xc62e;
-constexpr std::uint16_t k3DconnexionSpaceMouseLast = 0xc63a;
 
 // Bulk reads of an FTDI chip come in 64-byte packets; a few kilobytes hold
 // any read the device code asks for in one go.
@@ -148,12 +141,12 @@ std::string_view device_kind_name(DeviceKind kind) {
 }
 
 std::optional<DeviceKind> known_device_kind(std::uint16_t vendor, std::uint16_t product) {
-  if (vendor == kFalconVendor && product == kFalconProduct) return DeviceKind::kNovintFalcon;
-  if (vendor == kLogitechVendor && product >= kLogitechSpaceMouseFirst &&
+  if (vendor == kFalconVendorId && product == kFalconProductId) return DeviceKind::kNovintFalcon;
+  if (vendor == kLogitechVendorId && product >= kLogitechSpaceMouseFirst &&
       product <= kLogitechSpaceMouseLast) {
     return DeviceKind::kSpaceMouse;
   }
-  if (vendor == k3DconnexionVendor && product >= k3DconnexionSpaceMouseFirst &&
+  if (vendor == k3DconnexionVendorId && product >= k3DconnexionSpaceMouseFirst &&
       product <= k3DconnexionSpaceMouseLast) {
     return DeviceKind::kSpaceMouse;
   }

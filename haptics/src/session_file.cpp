@@ -1,7 +1,6 @@
 #include "shotpaint/haptics/session_file.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -31,12 +30,7 @@ void write_session_jsonl(const std::filesystem::path& path, const std::vector<Pa
                            {"b", p.buttons}};
     text += line.dump() + "\n";
   }
-  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    std::ofstream out(temporary, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw IoError(path.string() + ": cannot write");
-  });
+  write_bytes_atomically(path, text);
 }
 
 }  // namespace shotpaint::haptics

@@ -87,6 +87,8 @@ BrepSplitResult split_one_skin(const PaintedBrush& b, double t) {
   expect_sound(r, b.part.volume());
   EXPECT_EQ(r.skin_thickness.size(), 1u);
   if (!r.skin_thickness.empty()) {
+    std::printf("  skin thickness %.6f median over %zu rays\n", r.skin_thickness[0].median,
+                r.skin_thickness[0].samples);
     EXPECT_GT(r.skin_thickness[0].samples, 20u);
     EXPECT_NEAR(r.skin_thickness[0].median, t, 0.01 * t);
   }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "geometry/paint_test_meshes.h"
+#include "haptics/lcg.h"
 #include "geometry/test_meshes.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/triangle_bvh.h"
@@ -234,11 +235,7 @@ TEST(ForceShading, SphereAverageMatchesBruteForce) {
   options.sphere_weighting = SphereNormalWeighting::kUniform;
   const ShadedNormals uniform(s, options);
   const std::vector<Vec3>& vn = uniform.vertex_normals();
-  std::uint64_t state = 12345;
-  auto next = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) / double(1ull << 53);
-  };
+  test::Lcg next{12345};
   int nonempty = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const Vec3 dir = Vec3(next() - 0.5, next() - 0.5, next() - 0.5).normalized();
@@ -266,11 +263,7 @@ TEST(ForceShading, SmoothSphereAverageMatchesBruteForce) {
   const TriangleBvh bvh(s);
   const ShadedNormals smooth(s);
   const std::vector<Vec3>& vn = smooth.vertex_normals();
-  std::uint64_t state = 777;
-  auto next = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) / double(1ull << 53);
-  };
+  test::Lcg next{777};
   double worst = 0.0;
   for (int trial = 0; trial < 100; ++trial) {
     const Vec3 dir = Vec3(next() - 0.5, next() - 0.5, next() - 0.5).normalized();

@@ -12,6 +12,7 @@
 
 #include "geometry/paint_test_meshes.h"
 #include "geometry/test_meshes.h"
+#include "haptics/lcg.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/triangle_bvh.h"
@@ -69,19 +70,6 @@ ProxyResult press(ProxyRenderer& r, const Vec3& outside, const Vec3& inside) {
   return r.step(inside, Vec3::Zero(), 1e-3);
 }
 
-// Pseudo-random numbers in [0, 1), the same on every run.
-struct Lcg {
-  std::uint64_t state;
-  double operator()() {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) / double(1ull << 53);
-  }
-  Vec3 unit() {
-    const double z = 2.0 * (*this)() - 1.0, a = 2.0 * M_PI * (*this)();
-    const double s = std::sqrt(1.0 - z * z);
-    return Vec3(s * std::cos(a), s * std::sin(a), z);
-  }
-};
 
 double distance_to(const TriangleMesh& m, const Vec3& p) {
   double best = INFINITY;
@@ -185,7 +173,7 @@ TEST(ProxyRenderer, SphereWallIsRadialWithMagnitudeStiffnessTimesDepth) {
     double worst_plain = 0.0, worst_shaded = 0.0;
     for (bool shading : {false, true}) {
       ProxyRenderer r(s, bvh, frictionless(radius, shading));
-      Lcg random{7};
+      test::Lcg random{7};
       for (int trial = 0; trial < 60; ++trial) {
         const Vec3 dir = random.unit();
         const double depth = 0.02 + 0.08 * random();
@@ -216,7 +204,7 @@ TEST(ProxyRenderer, NoForceOutOfContact) {
     ProxyOptions o;  // defaults: friction, damping and shading all on
     o.tool_radius = radius;
     ProxyRenderer r(s, o);
-    Lcg random{3};
+    test::Lcg random{3};
     for (int i = 0; i < 400; ++i) {
       // Anywhere beyond the tool's reach of the unit sphere (facets are inside
       // it): fresh points, then a path round the sphere that never touches it.
@@ -415,7 +403,7 @@ TEST(ProxyRenderer, ProxyNeverEndsInsideAClosedMesh) {
       o.tool_radius = radius;
       o.stiffness = kK;
       ProxyRenderer r(c.mesh, o);
-      Lcg random{11};
+      test::Lcg random{11};
       Vec3 device(0, 0, 2);
       int contacts = 0, deep = 0;
       for (int i = 0; i < 1500; ++i) {
@@ -529,7 +517,7 @@ TEST(ProxyRenderer, StepDoesNotAllocate) {
       o.stiffness = kK;
       o.shading_options.sphere_weighting = w;
       ProxyRenderer r(s, bvh, o);
-      Lcg random{5};
+      test::Lcg random{5};
       Vec3 device(0, 0, 1.5);
       int contacts = 0;
       const std::size_t before = t_allocations;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <string_view>
 
 namespace shotpaint {
 
@@ -13,5 +14,9 @@ namespace shotpaint {
 // target's folder does not exist or the rename fails.
 void write_file_atomically(const std::filesystem::path& target,
                            const std::function<void(const std::filesystem::path&)>& write);
+
+// The same for content already in memory: writes `bytes` as they are.
+// Throws IoError naming `target` when it cannot be written.
+void write_bytes_atomically(const std::filesystem::path& target, std::string_view bytes);
 
 }  // namespace shotpaint

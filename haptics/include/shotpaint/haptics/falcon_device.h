@@ -14,13 +14,11 @@
 
 #include "shotpaint/haptics/device.h"
 #include "shotpaint/haptics/falcon_protocol.h"
+#include "shotpaint/haptics/usb_ids.h"
 #include "shotpaint/haptics/usb_transport.h"
 
 namespace shotpaint::haptics {
 
-// USB identity of the Falcon's FTDI chip.
-inline constexpr std::uint16_t kFalconVendorId = 0x0403;
-inline constexpr std::uint16_t kFalconProductId = 0xCB48;
 // Firmware goes out in chunks of this many bytes, each echoed back.
 inline constexpr std::size_t kFalconFirmwareChunkBytes = 62;
 
