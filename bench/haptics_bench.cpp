@@ -48,9 +48,10 @@ Path pressing_walk(const TriangleMesh& mesh, const TriangleBvh& bvh, double diag
   return p;
 }
 
-void bm_step(benchmark::State& state, const TriangleMesh& (*mesh_of)(), bool shading, double radius_fraction) {
+void bm_step(benchmark::State& state, const TriangleMesh& (*mesh_of)(), bool shading,
+             double radius_fraction, bool oriented = true) {
   const TriangleMesh& mesh = mesh_of();
-  const TriangleBvh bvh(mesh);
+  const TriangleBvh bvh(mesh, BvhOptions{oriented});
   const double diagonal = bounding_box(mesh).diagonal();
   const Path path = pressing_walk(mesh, bvh, diagonal);
   haptics::ProxyOptions o;
@@ -85,6 +86,11 @@ BENCHMARK_CAPTURE(bm_step, bunny_1m_point, &subdivided_bunny, true, 0.0)->Unit(b
 BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere, &bunny, true, 0.01)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere, &subdivided_bunny, true, 0.01)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_step, bunny_69k_unshaded, &bunny, false, 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_unshaded, &bunny, false, 0.01)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_unshaded, &subdivided_bunny, false, 0.01)->Unit(benchmark::kMillisecond);
+// The same steps with axis-aligned boxes alone, for comparison.
+BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_aligned, &bunny, true, 0.01, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_aligned, &subdivided_bunny, true, 0.01, false)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace shotpaint::bench

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "shotpaint/geometry/primitive_distance.h"
 
@@ -15,13 +17,33 @@ double box_distance_squared(const Box3& box, const Vec3& p) {
   return d.squaredNorm();
 }
 
+// An orthonormal frame whose first axis is the unit vector n, without
+// branches (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+void frame_of(const Vec3& n, Vec3 axes[3]) {
+  const double sign = std::copysign(1.0, n.z());
+  const double a = -1.0 / (sign + n.z());
+  const double b = n.x() * n.y() * a;
+  axes[0] = n;
+  axes[1] = Vec3(1.0 + sign * n.x() * n.x() * a, sign * b, -sign * n.x());
+  axes[2] = Vec3(b, sign + n.y() * n.y() * a, -n.y());
+}
+
+float round_down(double x) {
+  float f = static_cast<float>(x);
+  return double(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+float round_up(double x) {
+  float f = static_cast<float>(x);
+  return double(f) < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
 bool boxes_overlap(const Box3& a, const Box3& b) {
   return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
 }
 
 }  // namespace
 
-TriangleBvh::TriangleBvh(const TriangleMesh& mesh) : mesh_(mesh) {
+TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const BvhOptions& options) : mesh_(mesh) {
   const auto n = static_cast<std::uint32_t>(mesh.triangles.size());
   order_.resize(n);
   std::vector<Vec3> centroids(n);
@@ -32,6 +54,82 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) : mesh_(mesh) {
   }
   nodes_.reserve(2 * (n / kLeafSize + 1));
   if (n > 0) build(0, n, centroids);
+  if (options.oriented_bounds && n > 0) {
+    oriented_.resize(nodes_.size());
+    // Every subtree holds a contiguous range of order_; walk the tree with
+    // each node's range to bound it.
+    struct Range {
+      std::uint32_t node, begin, end;
+    };
+    std::vector<Range> stack{{0, 0, n}};
+    while (!stack.empty()) {
+      const Range r = stack.back();
+      stack.pop_back();
+      bound_oriented(r.node, r.begin, r.end);
+      const Node& node = nodes_[r.node];
+      if (node.count > 0) continue;
+      const std::uint32_t mid = r.begin + (r.end - r.begin) / 2;  // as build() split it
+      stack.push_back({r.node + 1, r.begin, mid});
+      stack.push_back({node.first, mid, r.end});
+    }
+  }
+}
+
+void TriangleBvh::bound_oriented(std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
+  Vec3 sum = Vec3::Zero();  // twice the area-weighted normal
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const Tri& t = mesh_.triangles[order_[i]];
+    sum += (mesh_.positions[t[1]] - mesh_.positions[t[0]])
+               .cross(mesh_.positions[t[2]] - mesh_.positions[t[0]]);
+  }
+  const double length = sum.norm();
+  const Vec3 n = length > 0.0 && std::isfinite(length) ? Vec3(sum / length) : Vec3::UnitZ();
+  OrientedBound& o = oriented_[index];
+  Vec3 exact[3];
+  frame_of(n, exact);
+  // The query uses the axes as stored (float), so the extents are taken along those.
+  Vec3 axes[3];
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j) o.axes[k][j] = static_cast<float>(exact[k][j]);
+    axes[k] = Vec3(o.axes[k][0], o.axes[k][1], o.axes[k][2]);
+  }
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    for (std::uint32_t v : mesh_.triangles[order_[i]]) {
+      const Vec3& q = mesh_.positions[v];
+      const Vec3 u(axes[0].dot(q), axes[1].dot(q), axes[2].dot(q));
+      lo = lo.cwiseMin(u);
+      hi = hi.cwiseMax(u);
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    o.lo[k] = round_down(lo[k]);
+    o.hi[k] = round_up(hi[k]);
+  }
+  // Only a node much thinner along its normal than its aligned box is across
+  // can prune what that box does not; the others skip the extra test.
+  const Vec3 sides = nodes_[index].box.max - nodes_[index].box.min;
+  o.flat = (hi[0] - lo[0]) < 0.25 * sides.minCoeff() ? 1u : 0u;
+}
+
+double TriangleBvh::node_distance_squared(std::uint32_t index, const Vec3& p,
+                                          double best) const {
+  const double aligned = box_distance_squared(nodes_[index].box, p);
+  // The turned box costs a frame; a node the aligned one prunes skips it.
+  if (oriented_.empty() || aligned >= best) return aligned;
+  const OrientedBound& o = oriented_[index];
+  if (!o.flat) return aligned;
+  double turned = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double u = double(o.axes[k][0]) * p.x() + double(o.axes[k][1]) * p.y() +
+                     double(o.axes[k][2]) * p.z();
+    const double d = std::max({0.0, double(o.lo[k]) - u, u - double(o.hi[k])});
+    turned += d * d;
+  }
+  // Both are lower bounds of the distance to the node's triangles, squared.
+  // The float axes are orthonormal to about 1e-7, which can stretch
+  // distances measured along them by as much; the margin covers that.
+  return std::max(aligned, turned * (1.0 - 1e-6));
 }
 
 std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end,
@@ -66,17 +164,23 @@ std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end,
   return index;
 }
 
-SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance) const {
+SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance,
+                                      BvhQueryStats* stats) const {
   SurfaceHit hit;
   if (nodes_.empty()) return hit;
   double best = max_distance * max_distance;
   std::uint32_t stack[128];
   int top = 0;
   stack[top++] = 0;
+  double distance_of[128];  // the bound each stacked node was pushed with
+  distance_of[0] = node_distance_squared(0, p, best);
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (box_distance_squared(node.box, p) >= best) continue;
+    --top;
+    const Node& node = nodes_[stack[top]];
+    if (distance_of[top] >= best) continue;
+    if (stats) ++stats->nodes_opened;
     if (node.count > 0) {
+      if (stats) stats->triangles_tested += node.count;
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const std::uint32_t t = order_[i];
         const Tri& tri = mesh_.triangles[t];
@@ -95,16 +199,14 @@ SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance) const 
     // Visit the nearer child first so the bound shrinks early.
     const std::uint32_t left = static_cast<std::uint32_t>(&node - nodes_.data()) + 1;
     const std::uint32_t right = node.first;
-    const double dl = box_distance_squared(nodes_[left].box, p);
-    const double dr = box_distance_squared(nodes_[right].box, p);
+    const double dl = node_distance_squared(left, p, best);
+    const double dr = node_distance_squared(right, p, best);
     if (top + 2 > 128) continue;  // cannot happen for a median-split tree under 2^64 triangles
-    if (dl < dr) {
-      stack[top++] = right;
-      stack[top++] = left;
-    } else {
-      stack[top++] = left;
-      stack[top++] = right;
-    }
+    const bool left_first = dl < dr;
+    stack[top] = left_first ? right : left;
+    distance_of[top++] = left_first ? dr : dl;
+    stack[top] = left_first ? left : right;
+    distance_of[top++] = left_first ? dl : dr;
   }
   if (hit.found()) hit.distance = std::sqrt(best);
   return hit;
@@ -184,7 +286,8 @@ void TriangleBvh::meeting(const Capsule& region, std::vector<std::uint32_t>& out
 }
 
 std::size_t TriangleBvh::memory_bytes() const {
-  return nodes_.capacity() * sizeof(Node) + order_.capacity() * sizeof(std::uint32_t);
+  return nodes_.capacity() * sizeof(Node) + order_.capacity() * sizeof(std::uint32_t) +
+         oriented_.capacity() * sizeof(OrientedBound);
 }
 
 }  // namespace shotpaint

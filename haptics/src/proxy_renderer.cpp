@@ -107,7 +107,7 @@ ProxyRenderer::ProxyRenderer(const TriangleMesh& mesh, const TriangleBvh& surfac
 
 ProxyRenderer::ProxyRenderer(const TriangleMesh& mesh, const ProxyOptions& options)
     : mesh_(checked(mesh, nullptr, options)),
-      owned_surface_(std::make_unique<TriangleBvh>(mesh)),
+      owned_surface_(std::make_unique<TriangleBvh>(mesh, BvhOptions{true})),
       surface_(owned_surface_.get()),
       options_(options),
       shading_(mesh, options.shading_options) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <iostream>
+#include <limits>
 #include <random>
 
 #include "paint_test_meshes.h"
@@ -31,6 +34,82 @@ TEST(TriangleBvh, ClosestPointMatchesBruteForce) {
                    hit.barycentric[2] * mesh.positions[t[2]];
     EXPECT_LT((q - hit.point).norm(), 1e-12);
   }
+}
+
+// A mesh turned so that no face is aligned with the axes (axis-aligned boxes
+// around its triangles are as fat as they get).
+TriangleMesh turned(TriangleMesh mesh) {
+  const Eigen::Matrix3d turn =
+      (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(0.4, Vec3::UnitX()))
+          .toRotationMatrix();
+  for (Vec3& p : mesh.positions) p = turn * p;
+  return mesh;
+}
+
+TEST(TriangleBvh, OrientedBoundsFindTheSameClosestPoints) {
+  // A sphere, and two sheets 1e-3 apart facing each other: a node bound that
+  // leaves out a triangle would show as a different distance.
+  TriangleMesh sheets = test::flat_grid(24, 1.0);
+  const auto base = static_cast<std::uint32_t>(sheets.positions.size());
+  TriangleMesh upper = test::flat_grid(24, 1.0);
+  for (Vec3& p : upper.positions) sheets.positions.push_back(p + Vec3(0.013, 0.0, 1e-3));
+  for (const Tri& t : upper.triangles) sheets.triangles.push_back({t[0] + base, t[2] + base, t[1] + base});
+  for (const TriangleMesh& mesh : {turned(test::sphere(4)), turned(sheets)}) {
+    const TriangleBvh aligned(mesh);
+    const TriangleBvh oriented(mesh, BvhOptions{true});
+    ASSERT_TRUE(oriented.has_oriented_bounds());
+    ASSERT_FALSE(aligned.has_oriented_bounds());
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.5, 1.5), offset(-0.05, 0.05);
+    std::uniform_int_distribution<std::uint32_t> pick(0, std::uint32_t(mesh.triangles.size() - 1));
+    for (int k = 0; k < 600; ++k) {
+      Vec3 p(u(rng), u(rng), u(rng));
+      if (k % 2 == 1) {  // near the surface, as a tool's centre is
+        const Tri& t = mesh.triangles[pick(rng)];
+        const Vec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+        p = (a + b + c) / 3.0 + offset(rng) * (b - a).cross(c - a).normalized();
+      }
+      const SurfaceHit x = aligned.closest_point(p);
+      const SurfaceHit y = oriented.closest_point(p);
+      ASSERT_TRUE(y.found());
+      EXPECT_NEAR(y.distance, x.distance, 1e-14) << k;
+      EXPECT_LT((y.point - x.point).norm(), 1e-9) << k;
+    }
+  }
+}
+
+// Triangles tested by a query from a point `height` above the middle of a
+// turned flat grid of n x n squares.
+std::size_t tested_above_grid(int n, double height, bool oriented) {
+  const TriangleMesh grid = test::flat_grid(n, 1.0);
+  const TriangleMesh mesh = turned(grid);
+  const TriangleBvh bvh(mesh, BvhOptions{oriented});
+  const Vec3 normal = (mesh.positions[1] - mesh.positions[0])
+                          .cross(mesh.positions[std::size_t(n) + 1] - mesh.positions[0])
+                          .normalized();
+  const Vec3 centre = 0.5 * (mesh.positions.front() + mesh.positions.back());
+  BvhQueryStats stats;
+  const SurfaceHit hit = bvh.closest_point(centre + 0.013 * (mesh.positions[1] - mesh.positions[0]) +
+                                               height * normal,
+                                           std::numeric_limits<double>::infinity(), &stats);
+  EXPECT_NEAR(hit.distance, height, 1e-12);
+  return stats.triangles_tested;
+}
+
+TEST(TriangleBvh, OrientedBoundsKeepAQueryAboveAFlatPatchLocal) {
+  // A tool of radius 0.1 resting on the grid: with axis-aligned boxes alone
+  // the query tests every triangle whose box pokes into its ball, a number
+  // that grows with the density; turned boxes are flat there.
+  const std::size_t aligned_coarse = tested_above_grid(32, 0.1, false);
+  const std::size_t aligned_fine = tested_above_grid(128, 0.1, false);
+  const std::size_t oriented_coarse = tested_above_grid(32, 0.1, true);
+  const std::size_t oriented_fine = tested_above_grid(128, 0.1, true);
+  std::cout << "triangles tested, 32x32 / 128x128 grid: aligned " << aligned_coarse << " / "
+            << aligned_fine << ", oriented " << oriented_coarse << " / " << oriented_fine << "\n";
+  EXPECT_GT(aligned_fine, 4 * aligned_coarse);
+  EXPECT_LE(oriented_coarse, 24u);
+  EXPECT_LE(oriented_fine, 24u);
+  EXPECT_LT(4 * oriented_fine, aligned_fine);
 }
 
 TEST(TriangleBvh, MaxDistanceLimitsTheSearch) {

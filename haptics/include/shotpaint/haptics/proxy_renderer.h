@@ -94,11 +94,15 @@ struct ProxyResult {
 class ProxyRenderer {
  public:
   // Borrows `mesh` and `surface` (a TriangleBvh built over that mesh); both
-  // must outlive the renderer. Throws InvalidInputError for bad options, an
+  // must outlive the renderer. Give `surface` oriented bounds (BvhOptions)
+  // for a sphere tool on a fine mesh: its queries come from a tool radius
+  // off the surface, where axis-aligned boxes alone open a number of nodes
+  // that grows with the triangle density. Throws InvalidInputError for bad options, an
   // empty mesh, bad indices, or a BVH built over another mesh.
   ProxyRenderer(const TriangleMesh& mesh, const TriangleBvh& surface,
                 const ProxyOptions& options = {});
-  // Builds and owns a BVH over `mesh`, which must outlive the renderer.
+  // Builds and owns a BVH with oriented bounds over `mesh`, which must
+  // outlive the renderer.
   explicit ProxyRenderer(const TriangleMesh& mesh, const ProxyOptions& options = {});
   ~ProxyRenderer();
   ProxyRenderer(const ProxyRenderer&) = delete;
