@@ -11,6 +11,7 @@ add_library(shotpaint_haptics
   src/haptic_loop.cpp
   src/libusb_transport.cpp
   src/loop_timing.cpp
+  src/openhaptics_device.cpp
   src/paint_loop.cpp
   src/proxy_renderer.cpp
   src/session_file.cpp

@@ -43,7 +43,9 @@ add_executable(haptics_tests
   haptics/force_shading_test.cpp
   haptics/haptic_loop_test.cpp
   haptics/loop_timing_test.cpp
+  haptics/openhaptics_device_test.cpp
   haptics/paint_loop_test.cpp
+  haptics/proxy_renderer_contact_test.cpp
   haptics/proxy_renderer_test.cpp
   haptics/simulated_device_test.cpp
   haptics/spacemouse_test.cpp
@@ -54,7 +56,13 @@ add_executable(haptics_tests
 )
 target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(haptics_tests PRIVATE shotpaint_haptics GTest::gtest_main)
+# A stand-in for the vendor's OpenHaptics runtime (no Touch here): the same C
+# entry points, loaded with dlopen by the tests as libHD.so would be.
+add_library(fake_hd_runtime MODULE haptics/fake_hd_runtime.cpp)
+set_target_properties(fake_hd_runtime PROPERTIES PREFIX "" OUTPUT_NAME "fake_libHD")
+add_dependencies(haptics_tests fake_hd_runtime)
 target_compile_definitions(haptics_tests PRIVATE
+  SHOTPAINT_FAKE_HD="$<TARGET_FILE:fake_hd_runtime>"
   SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
   SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 gtest_discover_tests(haptics_tests DISCOVERY_TIMEOUT 60)
@@ -66,7 +74,7 @@ if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
     COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli test_demo_cli test_haptics_cli
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   set_tests_properties(cli_tests PROPERTIES
-    ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
+    ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR};SHOTPAINT_FAKE_HD=$<TARGET_FILE:fake_hd_runtime>"
     TIMEOUT 900)
 endif()
 
@@ -74,4 +82,13 @@ endif()
 # export folder, which is built with the command line.
 if(SHOTPAINT_BUILD_CLI)
   add_subdirectory(export)
+endif()
+
+# The Python module's tests, with the Python FreeCAD uses.
+if(TARGET _shotpaint)
+  add_test(NAME plugin_tests
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
+  set_tests_properties(plugin_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${SHOTPAINT_PYTHON_DIR};SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
+    TIMEOUT 600)
 endif()

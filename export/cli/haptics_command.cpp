@@ -1,10 +1,10 @@
 // `shotpaint haptics list` and `shotpaint haptics run`: the force loop and
 // the paint loop on a model, with a real device when one is plugged in and
 // the simulated one otherwise.
-#include <dlfcn.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -18,6 +18,7 @@
 #include "shotpaint/haptics/falcon_device.h"
 #include "shotpaint/haptics/haptic_loop.h"
 #include "shotpaint/haptics/libusb_transport.h"
+#include "shotpaint/haptics/openhaptics_device.h"
 #include "shotpaint/haptics/paint_loop.h"
 #include "shotpaint/haptics/proxy_renderer.h"
 #include "shotpaint/haptics/session_file.h"
@@ -34,12 +35,39 @@ namespace fs = std::filesystem;
 using namespace shotpaint::haptics;
 
 // The OpenHaptics runtime (Touch, Phantom) is the vendor's; it is looked for
-// at run time and never linked.
-bool openhaptics_present() {
-  void* handle = ::dlopen("libHD.so", RTLD_LAZY | RTLD_LOCAL);
-  if (handle == nullptr) return false;
-  ::dlclose(handle);
-  return true;
+// at run time and never linked. SHOTPAINT_OPENHAPTICS_LIB points at it when
+// it is not where the dynamic linker looks.
+std::string openhaptics_library() {
+  const char* path = std::getenv("SHOTPAINT_OPENHAPTICS_LIB");
+  return path != nullptr && *path != '\0' ? path : "libHD.so";
+}
+
+bool openhaptics_present() { return openhaptics_runtime_present(openhaptics_library()); }
+
+// What the runtime reports of its device, in one line.
+std::string describe_openhaptics() {
+  const std::string library = openhaptics_library();
+  if (!openhaptics_present()) {
+    return library + " not found: the OpenHaptics runtime is not installed (or set SHOTPAINT_OPENHAPTICS_LIB "
+                     "to its libHD.so)";
+  }
+  try {
+    OpenHapticsOptions o;
+    o.library_path = library;
+    OpenHapticsDevice device(o);
+    const DeviceCapabilities& c = device.capabilities();
+    std::string line = c.name + ": max force " + number(c.max_force_n) + " N, stiffness " +
+                       number(c.max_stiffness_n_per_m) + " N/m, damping " + number(c.max_damping_ns_per_m) +
+                       " N s/m, workspace radius " + number(c.workspace_radius_m) + " m, " +
+                       std::to_string(c.buttons) + " buttons (runtime " + library + ")";
+    if (device.calibration() == OpenHapticsCalibration::kNeedsManualInput) {
+      line += "; needs calibrating: put the stylus in its inkwell";
+    }
+    device.close();
+    return line;
+  } catch (const DeviceError& e) {
+    return library + " found (3D Systems Touch / Phantom), but no device opened: " + e.what();
+  }
 }
 
 void run_list() {
@@ -52,10 +80,7 @@ void run_list() {
   if (reason.empty() && found.empty()) {
     std::cout << "USB          no Novint Falcon or SpaceMouse plugged in\n";
   }
-  std::cout << "openhaptics  " << (openhaptics_present()
-                                        ? "libHD.so found (3D Systems Touch / Phantom)"
-                                        : "libHD.so not found: the OpenHaptics runtime is not installed")
-            << "\n";
+  std::cout << "openhaptics  " << describe_openhaptics() << "\n";
 }
 
 struct RunArgs {
@@ -101,10 +126,12 @@ std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s, const
     }
     if (a.device == "spacemouse") return SpaceMouseDevice::open(tick_s);
     if (a.device == "openhaptics") {
-      throw DeviceError(openhaptics_present()
-                            ? "the OpenHaptics runtime is installed, but driving a Touch through "
-                              "it is not built yet"
-                            : "the OpenHaptics runtime (libHD.so) is not installed");
+      OpenHapticsOptions o;
+      o.library_path = openhaptics_library();
+      o.tick_period_s = tick_s;
+      // The servo thread may be silent as long as the loop's own watchdog allows.
+      o.stall_timeout_ms = std::max(o.stall_timeout_ms, positive_number("--watchdog-ms", a.watchdog));
+      return std::make_unique<OpenHapticsDevice>(o);
     }
   } catch (const DeviceError& e) {
     std::cerr << "haptics: " << a.device << ": " << e.what() << "; using the simulated device\n";
@@ -167,7 +194,7 @@ void run_haptics(const RunArgs& a) {
   // Half the device's stiffness: firm, and well inside what it can render stably.
   proxy.stiffness = mapping.stiffness_per_unit(0.5 * (caps.max_stiffness_n_per_m > 0 ? caps.max_stiffness_n_per_m : 1000.0));
   proxy.damping = mapping.damping_per_unit(0.1 * caps.max_damping_ns_per_m);
-  ProxyRenderer renderer(mesh, part.mesh->surface(), proxy);
+  ProxyRenderer renderer(mesh, proxy);  // its own BVH, with oriented bounds
   SurfaceContact contact(renderer, mapping);
 
   LoopOptions loop_options;

@@ -118,6 +118,32 @@ class HapticsCliTest(unittest.TestCase):
         r = self.haptics_run("--duration", "0.3", device="spacemouse")
         self.assertIn("using the simulated device", r.stderr)
 
+    @unittest.skipUnless(os.environ.get("SHOTPAINT_FAKE_HD"), "SHOTPAINT_FAKE_HD is not set")
+    def test_openhaptics_runs_through_the_runtime_and_falls_back_without_it(self):
+        # The fake HD runtime stands in for the vendor's libHD.so (no Touch here).
+        from unittest import mock
+        fake, report = os.environ["SHOTPAINT_FAKE_HD"], self.path("oh.json")
+        with mock.patch.dict(os.environ, {"SHOTPAINT_OPENHAPTICS_LIB": fake}):
+            r = self.haptics_run("--duration", "0.5", "--report", report, device="openhaptics")
+            listed = run("haptics", "list")
+        self.assertNotIn("using the simulated device", r.stderr)
+        with open(report) as f:
+            rep = json.load(f)
+        self.assertGreater(rep["ticks"], 0)
+        self.assertIn("Touch (OpenHaptics)", rep["device"])
+        self.assertFalse(rep["faulted"], rep["stop_reason"])
+        self.assertEqual(listed.returncode, 0, listed.stderr)
+        self.assertIn("Touch (OpenHaptics): max force 3.3 N", listed.stdout)
+
+        missing = self.path("nowhere/libHD.so")
+        with mock.patch.dict(os.environ, {"SHOTPAINT_OPENHAPTICS_LIB": missing}):
+            r = self.haptics_run("--duration", "0.3", "--report", report, device="openhaptics")
+        self.assertIn("not found", r.stderr)
+        self.assertIn(missing, r.stderr)
+        self.assertIn("using the simulated device", r.stderr)
+        with open(report) as f:
+            self.assertEqual(json.load(f)["device"], "simulated")
+
     def test_bad_arguments_are_refused_and_nothing_is_written(self):
         out = self.path("o.3mf")
         for args, fragment in [(["--duration", "0"], "--duration"), (["--duration", "nan"], "--duration"),

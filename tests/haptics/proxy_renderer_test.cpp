@@ -13,6 +13,7 @@
 #include "geometry/paint_test_meshes.h"
 #include "geometry/test_meshes.h"
 #include "haptics/lcg.h"
+#include "haptics/proxy_test_support.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/triangle_bvh.h"
@@ -46,90 +47,7 @@ void* operator new(std::size_t size, std::align_val_t align) {
 namespace shotpaint::haptics {
 namespace {
 
-constexpr double kK = 100.0;  // N per model unit
-
-ProxyOptions frictionless(double radius = 0.0, bool shading = false) {
-  ProxyOptions o;
-  o.tool_radius = radius;
-  o.stiffness = kK;
-  o.static_friction_n = 0.0;
-  o.kinetic_friction = 0.0;
-  o.damping = 0.0;
-  o.shading = shading;
-  return o;
-}
-
-double angle_deg(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
-}
-
-// Steps from `outside` (free) to `inside` and returns the second result.
-ProxyResult press(ProxyRenderer& r, const Vec3& outside, const Vec3& inside) {
-  const ProxyResult free = r.step(outside, Vec3::Zero(), 1e-3);
-  EXPECT_FALSE(free.contact);
-  return r.step(inside, Vec3::Zero(), 1e-3);
-}
-
-
-double distance_to(const TriangleMesh& m, const Vec3& p) {
-  double best = INFINITY;
-  for (const Tri& t : m.triangles) {
-    best = std::min(
-        best, closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]])
-                  .distance_squared);
-  }
-  return std::sqrt(best);
-}
-
-// Ray parity (independent of the renderer's pseudo-normal test): inside a
-// closed mesh when a ray crosses it an odd number of times.
-bool inside_closed(const TriangleMesh& m, const Vec3& p) {
-  const Vec3 d = Vec3(0.5377, 0.7183, 0.4412).normalized();
-  int crossings = 0;
-  for (const Tri& t : m.triangles) {
-    const Vec3 &a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
-    const Vec3 e1 = b - a, e2 = c - a, h = d.cross(e2);
-    const double det = e1.dot(h);
-    if (std::abs(det) < 1e-15) continue;
-    const Vec3 s = p - a;
-    const double u = s.dot(h) / det;
-    if (u < 0.0 || u > 1.0) continue;
-    const Vec3 q = s.cross(e1);
-    const double v = d.dot(q) / det;
-    if (v < 0.0 || u + v > 1.0) continue;
-    if (e2.dot(q) / det > 0.0) ++crossings;
-  }
-  return crossings % 2 == 1;
-}
-
-// Closed torus around z (major radius 1), outward oriented.
-TriangleMesh torus(double minor, int around, int section) {
-  TriangleMesh m;
-  for (int i = 0; i < around; ++i) {
-    for (int j = 0; j < section; ++j) {
-      const double u = 2.0 * M_PI * i / around, v = 2.0 * M_PI * j / section;
-      const double ring = 1.0 + minor * std::cos(v);
-      m.positions.emplace_back(ring * std::cos(u), ring * std::sin(u), minor * std::sin(v));
-    }
-  }
-  auto id = [&](int i, int j) {
-    return static_cast<std::uint32_t>((i % around) * section + (j % section));
-  };
-  for (int i = 0; i < around; ++i) {
-    for (int j = 0; j < section; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return m;
-}
-
-// The inside of a box: the box with every triangle flipped (a closed room).
-TriangleMesh room(const Vec3& lo, const Vec3& hi) {
-  TriangleMesh m = test::box(lo, hi);
-  for (Tri& t : m.triangles) std::swap(t[1], t[2]);
-  return m;
-}
+using namespace proxy_test;
 
 TEST(ProxyRenderer, PlaneWallPushesBackByStiffnessTimesDepth) {
   const TriangleMesh grid = test::flat_grid(8, 2.0);
@@ -384,118 +302,6 @@ TEST(ProxyRenderer, ShadingRemovesForceDirectionJumpsOnAFacetedSphere) {
   EXPECT_LT(tool_shaded.largest_deg, 6.0 * step_deg);
   EXPECT_GT(tool_plain.largest_deg, 4.0 * tool_shaded.largest_deg);
   EXPECT_GT(tool_uniform.largest_deg, tool_plain.largest_deg);
-}
-
-TEST(ProxyRenderer, ProxyNeverEndsInsideAClosedMesh) {
-  struct Case {
-    const char* name;
-    TriangleMesh mesh;
-    int deep_ticks;  // at least this many ticks with the device inside the part
-  };
-  const Case cases[] = {{"sphere(3)", test::sphere(3), 100},
-                        {"box", test::box(Vec3(-0.5, -0.4, -0.3), Vec3(0.5, 0.4, 0.3)), 100},
-                        {"plate", test::box(Vec3(-0.6, -0.6, -0.01), Vec3(0.6, 0.6, 0.01)), 1},
-                        {"torus", torus(0.35, 24, 12), 20}};
-  for (const Case& c : cases) {
-    ASSERT_EQ(test::census(c.mesh).boundary, 0u) << c.name;
-    for (double radius : {0.0, 0.05}) {
-      ProxyOptions o;  // defaults, friction included
-      o.tool_radius = radius;
-      o.stiffness = kK;
-      ProxyRenderer r(c.mesh, o);
-      test::Lcg random{11};
-      Vec3 device(0, 0, 2);
-      int contacts = 0, deep = 0;
-      for (int i = 0; i < 1500; ++i) {
-        // Mostly hand-sized moves, sometimes a jump right through the part.
-        const double reach = random() < 0.1 ? 1.0 : 0.05;
-        device += reach * random() * random.unit();
-        device = device.cwiseMax(Vec3::Constant(-1.6)).cwiseMin(Vec3::Constant(1.6));
-        const ProxyResult res = r.step(device, Vec3::Zero(), 1e-3);
-        contacts += res.contact;
-        deep += inside_closed(c.mesh, device);
-        const double d = distance_to(c.mesh, res.proxy);
-        ASSERT_FALSE(inside_closed(c.mesh, res.proxy) && d > 1e-7)
-            << c.name << " radius " << radius << " tick " << i;
-        ASSERT_GE(d, radius - 1e-7) << c.name << " radius " << radius << " tick " << i;
-        if (!res.contact) {
-          ASSERT_EQ(res.force, Vec3::Zero());
-        } else {
-          ASSERT_GE(res.force.dot(res.normal), -1e-9);  // never pulls in
-        }
-      }
-      EXPECT_GT(contacts, 50) << c.name;
-      EXPECT_GE(deep, c.deep_ticks) << c.name;
-    }
-  }
-}
-
-TEST(ProxyRenderer, DoesNotPopThroughAThinPlate) {
-  const TriangleMesh plate = test::box(Vec3(0, 0, -0.01), Vec3(2, 2, 0.01));
-  for (double radius : {0.0, 0.05}) {
-    // Slowly right through the plate and beyond.
-    ProxyRenderer slow(plate, frictionless(radius, true));
-    slow.step(Vec3(1, 1, 0.5), Vec3::Zero(), 1e-3);
-    for (double z = 0.5; z > -0.3; z -= 0.004) {
-      const ProxyResult res = slow.step(Vec3(1.01, 0.99, z), Vec3::Zero(), 1e-3);
-      const double depth = 0.01 + radius - z;
-      if (depth <= 0.0) continue;
-      ASSERT_TRUE(res.contact) << z;
-      EXPECT_LT((res.force - Vec3(0, 0, kK * depth)).norm(), 1e-6) << z;
-      EXPECT_GE(res.proxy.z(), 0.01 + radius);
-    }
-    // In one tick from above to below.
-    ProxyRenderer fast(plate, frictionless(radius, false));
-    const ProxyResult res = press(fast, Vec3(1, 1, 0.5), Vec3(1.2, 0.9, -0.2));
-    ASSERT_TRUE(res.contact);
-    EXPECT_GE(res.proxy.z(), 0.01 + radius);
-    EXPECT_GT(res.force.z(), 0.0);
-    EXPECT_LT(angle_deg(res.force, Vec3::UnitZ()), 1e-6);
-    EXPECT_NEAR(res.force.z(), kK * (0.21 + radius), 1e-6);
-  }
-}
-
-TEST(ProxyRenderer, ConcaveCornerHoldsTheProxyAgainstBothWalls) {
-  const TriangleMesh inside = room(Vec3(0, 0, 0), Vec3(1, 1, 1));
-  for (double radius : {0.0, 0.1}) {
-    ProxyRenderer r(inside, frictionless(radius, false));
-    r.step(Vec3(0.5, 0.5, 0.5), Vec3::Zero(), 1e-3);
-    ProxyResult res = r.step(Vec3(0.5, 0.5, radius - 0.03), Vec3::Zero(), 1e-3);
-    ASSERT_TRUE(res.contact);
-    EXPECT_LT((res.force - Vec3(0, 0, kK * 0.03)).norm(), 1e-6);
-    for (double x = 0.5; x >= radius - 0.02 - 1e-12; x -= 0.01) {
-      res = r.step(Vec3(x, 0.5, radius - 0.03), Vec3::Zero(), 1e-3);
-      ASSERT_TRUE(res.contact) << x;
-    }
-    // Both walls push: F = K (0.02, 0, 0.03) with the proxy in the corner.
-    EXPECT_LT((res.force - kK * Vec3(0.02, 0, 0.03)).norm(), 1e-6) << radius;
-    EXPECT_LT((res.proxy - Vec3(radius, 0.5, radius)).norm(), 1e-7);
-  }
-}
-
-TEST(ProxyRenderer, ContactTriangleIsTheTrueClosestDespiteCoherence) {
-  const TriangleMesh s = test::sphere(4);
-  for (double radius : {0.0, 0.08}) {
-    ProxyOptions o;
-    o.tool_radius = radius;
-    o.stiffness = kK;
-    ProxyRenderer r(s, o);
-    r.step(Vec3(0, 0, 2), Vec3::Zero(), 1e-3);
-    int checked = 0;
-    for (int i = 0; i <= 3000; ++i) {
-      const double a = 0.004 * i;  // a spiral over the sphere
-      const Vec3 dir(std::sin(a) * std::cos(7 * a), std::sin(a) * std::sin(7 * a), std::cos(a));
-      const ProxyResult res = r.step((0.96 + radius) * dir, Vec3::Zero(), 1e-3);
-      ASSERT_TRUE(res.contact) << i;
-      const Tri& t = s.triangles[res.triangle];
-      const double d = std::sqrt(closest_point_on_triangle(res.proxy, s.positions[t[0]],
-                                                           s.positions[t[1]], s.positions[t[2]])
-                                     .distance_squared);
-      EXPECT_NEAR(d, distance_to(s, res.proxy), 1e-12) << i;
-      ++checked;
-    }
-    EXPECT_EQ(checked, 3001);
-  }
 }
 
 TEST(ProxyRenderer, StepDoesNotAllocate) {
