@@ -14,6 +14,12 @@ option(SHOTPAINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SHOTPAINT_BUILD_TESTS "Build the tests" ON)
 option(SHOTPAINT_BUILD_BENCH "Build the benchmarks" ON)
 option(SHOTPAINT_BUILD_CLI "Build the shotpaint command line" ON)
+option(SHOTPAINT_BUILD_PLUGIN "Build the Python module for FreeCAD" ON)
+# The Python module is a shared object that links the static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# FreeCAD 0.20.2 embeds Debian's Python; the module must be built for that one
+# (the first python3 on PATH may be another).
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -46,6 +52,9 @@ add_subdirectory(haptics)
 if(SHOTPAINT_BUILD_CLI)
   find_package(CLI11 REQUIRED)
   add_subdirectory(export)
+endif()
+if(SHOTPAINT_BUILD_PLUGIN AND NOT SHOTPAINT_SANITIZE)
+  add_subdirectory(plugin)
 endif()
 if(SHOTPAINT_BUILD_TESTS)
   enable_testing()

@@ -18,12 +18,14 @@ packages=(g++ cmake ninja-build ccache pkg-config python3
           # the render tests decode PNGs with zlib.
           povray zlib1g-dev
           # Haptic devices (Novint Falcon, SpaceMouse) are driven over libusb.
-          libusb-1.0-0-dev)
+          libusb-1.0-0-dev
+          # The Python module FreeCAD imports: pybind11, Debian's Python, numpy.
+          pybind11-dev python3-dev python3-numpy)
 if [ "$profile" = test ]; then
   # PrusaSlicer opens our 3MF and FreeCAD our STEP (its GUI under Xvfb);
   # occt-misc ships the real STEP/IGES/BRep parts the CAD tests read
   # (/usr/share/opencascade/data).
-  packages+=(prusa-slicer freecad xvfb xauth occt-misc)
+  packages+=(prusa-slicer freecad xvfb xauth occt-misc python3-pytest)
 elif [ "$profile" != build ]; then
   echo "usage: scripts/setup.sh [build|test]" >&2
   exit 2

@@ -11,6 +11,7 @@ add_library(shotpaint_brep
   body_checks.cpp
   curve_edges.cpp
   brep_split.cpp
+  brep_text.cpp
 )
 target_include_directories(shotpaint_brep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(shotpaint_brep SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -6,6 +6,7 @@ add_executable(export_tests
   curve_files_test.cpp
   curve_step_test.cpp
   brep_part_test.cpp
+  brep_text_test.cpp
   brep_tessellation_test.cpp
   bodies_3mf_test.cpp
   bodies_stl_test.cpp

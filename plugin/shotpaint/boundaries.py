@@ -1,0 +1,49 @@
+"""Smooth boundary curves between painted regions."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _shotpaint
+
+_SIDES = ("left", "right", "unknown")
+
+
+@dataclass
+class Boundary:
+    """One boundary curve, lying on the part.
+
+    points: (n, 3) smooth curve (a closed curve does not repeat its start);
+    traced: the staircase of leaf edges it was made from; left, right: the
+    materials either side (left > right); length in model units;
+    max_surface_distance: how far the curve strays from the surface.
+    """
+    points: np.ndarray
+    traced: np.ndarray
+    closed: bool
+    left: int
+    right: int
+    length: float
+    max_surface_distance: float
+    on_staircase: bool
+    edges_on_folds: int
+
+
+def boundaries(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0,
+               painted_side="left"):
+    """Trace the region boundaries of ``painting`` and smooth them.
+
+    spacing: key-point spacing in model units (0: ``auto_spacing_edges``
+    times each curve's mean traced edge). crease_angle_deg: where the
+    boundary runs along a fold sharper than this it stays on the fold (180
+    turns this off). painted_side: which side the brush painted ("left" for
+    painting, "right" for erasing, "unknown" to follow the staircase).
+    Returns a list of :class:`Boundary`.
+    """
+    if painted_side not in _SIDES:
+        raise _shotpaint.InvalidInputError(
+            f"painted_side must be one of {', '.join(_SIDES)}, got {painted_side!r}")
+    kernel = painting.kernel if hasattr(painting, "kernel") else painting
+    curves = _shotpaint.smooth_boundaries(kernel, float(spacing), float(auto_spacing_edges),
+                                          float(crease_angle_deg), painted_side)
+    return [Boundary(**c) for c in curves]

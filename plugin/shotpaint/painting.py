@@ -1,0 +1,141 @@
+"""A painting on a triangle mesh: strokes, undo/redo, and saving it as text."""
+
+import numbers
+
+import numpy as np
+
+from . import _shotpaint
+
+# Material 0 is the base (painting with it erases); 1..14 are paints. The
+# saved form (PrusaSlicer's encoding) has no state for a fifteenth paint.
+MATERIAL_COUNT = 15
+
+
+def _material(material):
+    if isinstance(material, bool) or not isinstance(material, numbers.Integral):
+        raise _shotpaint.InvalidInputError(f"material must be an integer, got {material!r}")
+    if not 0 <= material < MATERIAL_COUNT:
+        raise _shotpaint.InvalidInputError(
+            f"material {material} is outside 0..{MATERIAL_COUNT - 1} (0 erases)")
+    return int(material)
+
+
+def _points(points):
+    a = np.asarray(points, dtype=np.float64)
+    if a.ndim == 1 and a.shape == (3,):
+        a = a.reshape(1, 3)
+    return a
+
+
+class Painting:
+    """Paint on a mesh with a sphere tool (mesh-painting paper, sections 4-5).
+
+    ``points`` is an (n, 3) array of vertex positions and ``triangles`` an
+    (m, 3) array of vertex indices, outward-facing. The mesh itself never
+    moves; painting refines it locally where the tool's edge passes, and
+    :meth:`leaves` returns the refined triangles with their materials.
+
+    Not thread-safe: call one painting from one thread at a time. Long
+    calls release the GIL.
+    """
+
+    def __init__(self, points, triangles):
+        self._mesh = _shotpaint.PaintedMesh(np.asarray(points, dtype=np.float64),
+                                            np.asarray(triangles, dtype=np.int64))
+
+    @property
+    def kernel(self):
+        """The extension object (for the other shotpaint functions)."""
+        return self._mesh
+
+    @property
+    def base_points(self):
+        return self._mesh.base_points
+
+    @property
+    def base_triangles(self):
+        return self._mesh.base_triangles
+
+    @property
+    def diagonal(self):
+        """The base mesh's bounding-box diagonal, model units."""
+        return self._mesh.diagonal
+
+    @property
+    def leaf_count(self):
+        """How many triangles the painted mesh has now."""
+        return self._mesh.leaf_count
+
+    @property
+    def undo_count(self):
+        return self._mesh.undo_count
+
+    @property
+    def redo_count(self):
+        return self._mesh.redo_count
+
+    def paint(self, points, radius, material):
+        """Paint one stroke through ``points`` (an (k, 3) array, or one point).
+
+        ``radius`` is the sphere tool's radius, one for all points or one per
+        point; ``material`` 1..14 paints, 0 erases. Samples farther than half
+        a radius from the surface do not touch it. The stroke is one undo
+        step. Returns a dict: contact (any sample touched), leaves_added,
+        leaves_changed, merges.
+        """
+        p = _points(points)
+        r = np.atleast_1d(np.asarray(radius, dtype=np.float64))
+        return self._mesh.paint_stroke(p, r, _material(material))
+
+    def begin_stroke(self):
+        """Start a stroke painted sample by sample (mouse or stylus)."""
+        self._mesh.begin_stroke()
+
+    def add_sample(self, point, radius, material):
+        """Paint one sample of the open stroke. Returns a SampleResult."""
+        x, y, z = (float(c) for c in point)
+        return self._mesh.add_sample(x, y, z, float(radius), _material(material))
+
+    def end_stroke(self):
+        """Close the stroke; returns whether it changed anything (and so can be undone)."""
+        return self._mesh.end_stroke()
+
+    def undo(self):
+        """Take back the last stroke or edit; False when there is none."""
+        return self._mesh.undo()
+
+    def redo(self):
+        return self._mesh.redo()
+
+    def leaves(self):
+        """The painted mesh: a dict of arrays points (V, 3), triangles (T, 3),
+        materials (T,) and base_of (T,), the base triangle each lies in."""
+        return self._mesh.leaves()
+
+    def material_areas(self):
+        """Area per material id (array of 16), model units squared."""
+        return self._mesh.material_areas()
+
+    def filter_corners(self, threshold_degrees=135.0):
+        """Remove painted leaves that stick out as sharp corners (one undo step).
+
+        Returns a dict: reverted, filled, passes."""
+        return self._mesh.filter_corners(float(threshold_degrees))
+
+    def to_codes(self):
+        """The painting as one string per base triangle ("" where unpainted and
+        unsplit), PrusaSlicer's mmu_segmentation encoding. :meth:`from_codes`
+        on the same mesh rebuilds it exactly."""
+        return self._mesh.encode_painting()
+
+    def from_codes(self, codes):
+        """Replace the painting by one saved with :meth:`to_codes` (clears undo).
+
+        Returns how many triangles had to be resampled (0 for codes Shotpaint
+        wrote). Raises ParseError naming the triangle of a malformed code."""
+        codes = list(codes)
+        for i, c in enumerate(codes):
+            if not isinstance(c, str):
+                raise _shotpaint.InvalidInputError(
+                    f"codes: entry {i} is {type(c).__name__}, not a string")
+        return self._mesh.decode_painting(codes)

@@ -1,0 +1,22 @@
+// The pieces of the `_shotpaint` extension module, each bound in its own
+// translation unit; module.cpp calls them in order.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace shotpaint::python {
+
+// The kernel's typed exceptions as Python exception classes.
+void bind_errors(pybind11::module_& m);
+// Reading meshes into arrays.
+void bind_meshes(pybind11::module_& m);
+// A painting: strokes, undo/redo, the leaf mesh, saving it as text.
+void bind_painting(pybind11::module_& m);
+// Boundary tracing, corner filtering and smoothing.
+void bind_boundaries(pybind11::module_& m);
+// CAD parts (B-rep through BRep text), their tessellation and split.
+void bind_cad(pybind11::module_& m);
+// Splitting a painted closed mesh.
+void bind_mesh_split(pybind11::module_& m);
+
+}  // namespace shotpaint::python
