@@ -18,8 +18,10 @@ from ._shotpaint import Error, InvalidInputError, IoError, ParseError, TopologyE
 from .meshes import read_mesh
 from .painting import MATERIAL_COUNT, Painting
 from .boundaries import Boundary, boundaries
+from .cad import CadPart, CadSplit, MeshSplit, split_mesh
 
 __all__ = [
     "Error", "InvalidInputError", "IoError", "ParseError", "TopologyError",
     "read_mesh", "Painting", "MATERIAL_COUNT", "Boundary", "boundaries",
+    "CadPart", "CadSplit", "MeshSplit", "split_mesh",
 ]

@@ -1,0 +1,150 @@
+"""shotpaint.CadPart: FreeCAD shapes crossing as BRep text, painted and split."""
+
+import os
+import sys
+
+import numpy as np
+import pytest
+
+import shotpaint
+
+FREECAD_LIB = "/usr/lib/freecad/lib"
+BOX = (80.0, 40.0, 20.0)
+
+
+@pytest.fixture(scope="module")
+def Part():
+    if not os.path.isdir(FREECAD_LIB):
+        pytest.skip("FreeCAD is not installed")
+    sys.path.append(FREECAD_LIB)
+    import FreeCAD  # noqa: F401  (Part needs it loaded first)
+    import Part as part_module
+    return part_module
+
+
+def dab(painting, material=1, radius=6.0):
+    stroke = [[34.0 + 3.0 * k, 20.0, BOX[2]] for k in range(5)]
+    return painting.paint(stroke, radius=radius, material=material)
+
+
+def test_a_freecad_box_crosses_and_comes_back(Part):
+    box = Part.makeBox(*BOX)
+    part = shotpaint.CadPart.from_brep_text(box.exportBrepToString())
+    assert part.solid_count == 1 and part.face_count == 6
+    assert part.volume == pytest.approx(80 * 40 * 20, rel=1e-12)
+    back = Part.Shape()
+    back.importBrepFromString(part.brep_text())
+    assert back.isValid() and back.Volume == pytest.approx(box.Volume, rel=1e-12)
+
+
+def test_a_painted_box_splits_into_a_skin_and_a_substrate_freecad_accepts(Part, tmp_path):
+    part = shotpaint.CadPart.from_brep_text(Part.makeBox(*BOX).exportBrepToString())
+    painting = part.tessellate()
+    assert len(part.face_of) == len(painting.base_triangles)
+    assert dab(painting)["contact"]
+    steps = []
+    split = part.split(painting, materials=[{"id": 1, "name": "TPE grip", "color": "#2060c0"}],
+                       thickness=2.0, on_step=steps.append)
+    assert steps and steps[0] == "tracing and smoothing the boundaries"
+    report = split.report()
+    assert [b["material"] for b in report["bodies"]][1] == "TPE grip"
+    assert report["volume_sum_error"] < 1e-9
+    bodies = split.bodies()
+    assert len(bodies) == 2 and bodies[1]["color"] == "#2060c0"
+    volumes = []
+    for body in bodies:
+        shape = Part.Shape()
+        shape.importBrepFromString(body["brep"])
+        assert shape.isValid() and len(shape.Solids) == 1
+        volumes.append(shape.Volume)
+    # FreeCAD's Shape.Volume integrates with fixed Gauss points, which is
+    # coarse on the skin's B-spline walls; the split's own check (adaptive,
+    # 1e-9 per face) is the one held to 1e-9 above.
+    assert sum(volumes) == pytest.approx(80 * 40 * 20, rel=1e-4)
+    # The skin is 2 thick under the dab: its volume is its area times 2.
+    area = painting.material_areas()[1]
+    assert volumes[1] == pytest.approx(2.0 * area, rel=0.05)
+    split.write_step(tmp_path / "bodies.step")
+    again = shotpaint.CadPart.read(tmp_path / "bodies.step")
+    assert again.solid_count == 2
+    split.write_3mf(tmp_path / "bodies.3mf")
+    split.write_stl(tmp_path / "stl")
+    assert len(os.listdir(tmp_path / "stl")) == 2
+
+
+def test_a_step_callback_that_raises_stops_the_split(Part):
+    part = shotpaint.CadPart.from_brep_text(Part.makeBox(*BOX).exportBrepToString())
+    painting = part.tessellate()
+    dab(painting)
+
+    def cancel(name):
+        raise KeyboardInterrupt(f"cancelled at {name}")
+
+    with pytest.raises(KeyboardInterrupt, match="cancelled at"):
+        part.split(painting, on_step=cancel)
+
+
+def test_bad_splits_are_refused_with_the_reason(Part):
+    part = shotpaint.CadPart.from_brep_text(Part.makeBox(*BOX).exportBrepToString())
+    with pytest.raises(shotpaint.InvalidInputError, match="tessellate"):
+        part.split(None)
+    painting = part.tessellate()
+    with pytest.raises(shotpaint.InvalidInputError, match="nothing is painted"):
+        part.split(painting)
+    dab(painting)
+    with pytest.raises(shotpaint.InvalidInputError, match="mode"):
+        part.split(painting, mode="melt")
+    with pytest.raises(shotpaint.InvalidInputError, match="thickness"):
+        part.split(painting, thickness=-1.0)
+    with pytest.raises(shotpaint.InvalidInputError, match="direction"):
+        part.split(painting, mode="cut", direction=[0, 0, 0])
+    with pytest.raises(shotpaint.InvalidInputError, match="entry 0"):
+        part.split(painting, materials=[{"id": 99}])
+    other = shotpaint.Painting(painting.base_points[:, [1, 0, 2]], painting.base_triangles)
+    with pytest.raises(shotpaint.InvalidInputError, match="tessellation"):
+        part.split(other)
+
+
+def test_text_that_is_not_brep_is_a_parse_error():
+    with pytest.raises(shotpaint.ParseError):
+        shotpaint.CadPart.from_brep_text("not a shape")
+    with pytest.raises(shotpaint.InvalidInputError):
+        shotpaint.CadPart.from_brep_text(b"bytes")
+
+
+def test_a_real_step_part_is_read_and_tessellated():
+    path = "/usr/share/opencascade/data/step/screw.step"
+    if not os.path.exists(path):
+        pytest.skip("occt-misc is not installed")
+    part = shotpaint.CadPart.read(path)
+    part.check("screw.step")
+    painting = part.tessellate()
+    assert len(painting.base_triangles) > 1000
+    assert set(np.unique(part.face_of)) == set(range(part.face_count))
+
+
+def box_mesh(size):
+    """The 12 outward triangles of the box [0, size]."""
+    x, y, z = size
+    points = np.array([[x * (k & 1), y * ((k >> 1) & 1), z * ((k >> 2) & 1)] for k in range(8)], float)
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    triangles = [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]
+    return points, np.array(triangles)
+
+
+def test_a_painted_closed_mesh_splits_with_cgal(tmp_path):
+    painting = shotpaint.Painting(*box_mesh(BOX))
+    dab(painting)
+    split = shotpaint.split_mesh(painting, thickness=2.0)
+    report = split.report()
+    assert len(report["bodies"]) == 2
+    assert all(b["closed"] and b["valid"] for b in report["bodies"])
+    assert report["volume_sum_error"] < 1e-6
+    bodies = split.bodies()
+    assert bodies[0]["name"] == "substrate" and bodies[1]["material_id"] == 1
+    assert bodies[1]["triangles"].max() < len(bodies[1]["points"])
+    split.write_3mf(tmp_path / "bodies.3mf")
+    split.write_stl(tmp_path / "stl")
+    assert len(os.listdir(tmp_path / "stl")) == 2
+    with pytest.raises(shotpaint.InvalidInputError, match="thickness"):
+        shotpaint.split_mesh(painting, thickness=0.0)
