@@ -265,6 +265,8 @@ NodeId SubdivisionForest::join_children(NodeId id, NodeId across) {
 }
 
 std::uint8_t SubdivisionForest::bisect_unlogged(NodeId first, NodeId second, int split_vertex) {
+  note_changed(first);
+  if (second != kNone) note_changed(second);
   const int s = split_vertex;
   const VertexId b = nodes_[first].v[next(s)], c = nodes_[first].v[prev(s)];
   bool app_v = false, app_first = false, app_second = false;
@@ -290,6 +292,8 @@ std::uint8_t SubdivisionForest::bisect_unlogged(NodeId first, NodeId second, int
 }
 
 void SubdivisionForest::merge_unlogged(NodeId first, NodeId second, std::uint8_t appended) {
+  note_changed(first);
+  if (second != kNone) note_changed(second);
   const VertexId m = nodes_[nodes_[first].first_child].v[2];
   const NodeId tb = join_children(first, second);
   const NodeId nb = second != kNone ? join_children(second, first) : kNone;
@@ -390,7 +394,30 @@ void SubdivisionForest::set_material(NodeId leaf, Material material) {
   e.new_material = material;
   e.first = leaf;
   n.material = material;
+  note_changed(leaf);
   log(e);
+}
+
+void SubdivisionForest::track_changes(bool on) {
+  tracking_ = on;
+  changed_roots_.clear();
+  changed_mark_.assign(on ? base_triangle_count_ : 0, 0);
+}
+
+void SubdivisionForest::mark_root_of(NodeId id) {
+  while (nodes_[id].parent != kNone) id = nodes_[id].parent;
+  if (!changed_mark_[id]) {
+    changed_mark_[id] = 1;
+    changed_roots_.push_back(id);
+  }
+}
+
+std::vector<NodeId> SubdivisionForest::take_changed_roots() {
+  std::vector<NodeId> out;
+  out.swap(changed_roots_);
+  for (NodeId root : out) changed_mark_[root] = 0;
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 NodeId SubdivisionForest::locate_leaf(NodeId root, const Vec3& point) const {
@@ -420,6 +447,7 @@ void SubdivisionForest::apply(const ForestEdit& e) {
       break;
     case ForestEdit::Kind::kSetMaterial:
       nodes_[e.first].material = e.new_material;
+      note_changed(e.first);
       break;
   }
 }
@@ -434,6 +462,7 @@ void SubdivisionForest::apply_inverse(const ForestEdit& e) {
       break;
     case ForestEdit::Kind::kSetMaterial:
       nodes_[e.first].material = e.old_material;
+      note_changed(e.first);
       break;
   }
 }

@@ -112,6 +112,21 @@ class Painting:
         materials (T,) and base_of (T,), the base triangle each lies in."""
         return self._mesh.leaves()
 
+    def track_changes(self, on=True):
+        """Start (or stop) recording which base triangles change, for a display
+        that redraws only those. Starting clears what was recorded."""
+        self._mesh.track_changes(bool(on))
+
+    def changed_triangles(self):
+        """The base triangles whose leaves changed (painting, refining, merging,
+        undo, redo) since the last call, ascending, as a uint32 array."""
+        return self._mesh.take_changed_roots()
+
+    def leaf_triangles(self, roots):
+        """The leaves of the given base triangles as separate triangles: a dict
+        of corners (k, 3, 3), materials (k,) and base_of (k,)."""
+        return self._mesh.leaf_triangles(np.asarray(roots, dtype=np.int64).ravel())
+
     def material_areas(self):
         """Area per material id (array of 16), model units squared."""
         return self._mesh.material_areas()

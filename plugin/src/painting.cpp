@@ -103,6 +103,41 @@ std::size_t decode_painting(PaintedMesh& mesh, const std::vector<std::string>& t
   return apply_paint_trees(mesh.forest_for_loading(), trees);
 }
 
+// The leaves of the given base triangles as separate triangles (corners
+// not shared), for a display that rewrites only those.
+py::dict leaf_triangles(const PaintedMesh& mesh, const IndexArray& roots) {
+  const SubdivisionForest& forest = mesh.forest();
+  if (roots.ndim() != 1) throw InvalidInputError("roots must be a 1-d array of triangle indices");
+  const std::size_t n = forest.base_triangle_count();
+  std::vector<NodeId> ids(static_cast<std::size_t>(roots.size()));
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const std::int64_t r = roots.data()[i];
+    if (r < 0 || static_cast<std::uint64_t>(r) >= n) {
+      throw InvalidInputError("roots: entry " + std::to_string(i) + " is " + std::to_string(r) +
+                              " but the mesh has " + std::to_string(n) + " triangles");
+    }
+    ids[i] = static_cast<NodeId>(r);
+  }
+  std::vector<Vec3> corners;
+  std::vector<Material> materials;
+  std::vector<std::uint32_t> base_of;
+  for (NodeId root : ids) {
+    forest.for_each_leaf(root, [&](NodeId leaf) {
+      const ForestNode& node = forest.node(leaf);
+      for (VertexId v : node.v) corners.push_back(forest.position(v));
+      materials.push_back(node.material);
+      base_of.push_back(root);
+    });
+  }
+  py::array_t<double> c = to_array(corners);
+  c.resize({static_cast<py::ssize_t>(materials.size()), py::ssize_t(3), py::ssize_t(3)});
+  py::dict d;
+  d["corners"] = c;
+  d["materials"] = to_array(materials);
+  d["base_of"] = to_array(base_of);
+  return d;
+}
+
 py::dict filter_corners(PaintedMesh& mesh, double threshold_degrees) {
   CornerFilterOptions o;
   o.threshold_degrees = threshold_degrees;
@@ -152,6 +187,9 @@ void bind_painting(py::module_& m) {
         const auto areas = p.material_areas();
         return to_array(std::vector<double>(areas.begin(), areas.end()));
       })
+      .def("track_changes", &PaintedMesh::track_changes, py::arg("on"))
+      .def("take_changed_roots", [](PaintedMesh& p) { return to_array(p.take_changed_roots()); })
+      .def("leaf_triangles", &leaf_triangles, py::arg("roots"))
       .def("encode_painting", &encode_painting)
       .def("decode_painting", &decode_painting, py::arg("codes"))
       .def("filter_corners", &filter_corners, py::arg("threshold_degrees"));

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "paint_test_meshes.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/painted_mesh.h"
 
 namespace shotpaint {
 namespace {
@@ -131,6 +133,70 @@ TEST(SubdivisionForest, MergeNeedsUniformLeafChildrenOnBothSides) {
   EXPECT_TRUE(forest.node(1).is_leaf());
   EXPECT_EQ(forest.live_vertex_count(), 4u);
   test::expect_neighbor_links(forest);
+}
+
+// Each tree's leaves as (corner positions, material), to compare states.
+std::vector<std::vector<double>> leaves_by_root(const SubdivisionForest& f) {
+  std::vector<std::vector<double>> out(f.base_triangle_count());
+  for (NodeId root = 0; root < f.base_triangle_count(); ++root) {
+    f.for_each_leaf(root, [&](NodeId leaf) {
+      for (VertexId v : f.node(leaf).v) {
+        for (int k = 0; k < 3; ++k) out[root].push_back(f.position(v)[k]);
+      }
+      out[root].push_back(f.node(leaf).material);
+    });
+  }
+  return out;
+}
+
+std::vector<NodeId> roots_that_differ(const std::vector<std::vector<double>>& a,
+                                      const std::vector<std::vector<double>>& b) {
+  std::vector<NodeId> out;
+  for (NodeId r = 0; r < a.size(); ++r) {
+    if (a[r] != b[r]) out.push_back(r);
+  }
+  return out;
+}
+
+TEST(SubdivisionForest, TrackedChangesAreTheTreesThatChanged) {
+  PaintedMesh mesh(test::flat_grid(40, 1.0));
+  const SubdivisionForest& forest = mesh.forest();
+  mesh.track_changes(true);
+  auto before = leaves_by_root(forest);
+  mesh.begin_stroke();
+  mesh.add_sample(test::sample_at(Vec3(0.3, 0.4, 0.0), 0.05, 2));
+  auto after = leaves_by_root(forest);
+  std::vector<NodeId> changed = mesh.take_changed_roots();
+  // Every tree that changed is reported; a reported one may have been split
+  // and merged back to where it was, so reported ⊇ changed.
+  const std::vector<NodeId> differ = roots_that_differ(before, after);
+  ASSERT_FALSE(differ.empty());
+  EXPECT_TRUE(std::includes(changed.begin(), changed.end(), differ.begin(), differ.end()));
+  // Trees split and merged back to where they were count too, but few.
+  EXPECT_LE(changed.size(), differ.size() + differ.size() / 2) << differ.size();
+  EXPECT_TRUE(std::is_sorted(changed.begin(), changed.end()));
+  EXPECT_TRUE(mesh.take_changed_roots().empty());  // taken once
+
+  mesh.add_sample(test::sample_at(Vec3(0.5, 0.4, 0.0), 0.05, 2));
+  mesh.end_stroke();
+  mesh.settle();
+  before = after;
+  after = leaves_by_root(forest);
+  changed = mesh.take_changed_roots();
+  const std::vector<NodeId> moved = roots_that_differ(before, after);
+  EXPECT_TRUE(std::includes(changed.begin(), changed.end(), moved.begin(), moved.end()));
+
+  // Undo replays edits backwards; the trees it touches are reported too.
+  ASSERT_TRUE(mesh.undo());
+  const auto undone = leaves_by_root(forest);
+  changed = mesh.take_changed_roots();
+  const std::vector<NodeId> back = roots_that_differ(after, undone);
+  ASSERT_FALSE(back.empty());
+  EXPECT_TRUE(std::includes(changed.begin(), changed.end(), back.begin(), back.end()));
+
+  mesh.track_changes(false);
+  ASSERT_TRUE(mesh.redo());
+  EXPECT_TRUE(mesh.take_changed_roots().empty());
 }
 
 TEST(SubdivisionForest, NonManifoldEdgeIsNeverSplit) {

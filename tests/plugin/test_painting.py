@@ -153,3 +153,33 @@ def test_bad_codes_are_refused_and_keep_the_painting():
     with pytest.raises(shotpaint.InvalidInputError, match="entry 0"):
         painting.from_codes([3] + [""] * (len(triangles) - 1))
     assert painted_area(painting, 1) == area
+
+
+def test_changed_triangles_are_the_ones_a_display_must_redraw():
+    points, triangles = grid(40, 1.0)
+    painting = shotpaint.Painting(points, triangles)
+    painting.track_changes()
+    before = painting.leaves()
+    painting.paint([[0.3, 0.4, 0.0], [0.35, 0.4, 0.0]], radius=0.05, material=2)
+    changed = painting.changed_triangles()
+    assert changed.dtype == np.uint32 and len(changed) > 0
+    assert len(changed) < len(triangles) / 4 and np.all(np.diff(changed.astype(np.int64)) > 0)
+    after = painting.leaves()
+    # Every base triangle whose leaves differ is reported.
+    for t in range(len(triangles)):
+        differs = (np.count_nonzero(before["base_of"] == t) != np.count_nonzero(after["base_of"] == t)
+                   or np.any(after["materials"][after["base_of"] == t] != 0))
+        if differs:
+            assert t in changed, t
+    assert len(painting.changed_triangles()) == 0
+    # The changed triangles' leaves, as a display gets them, cover exactly
+    # their part of the painted area.
+    part = painting.leaf_triangles(changed)
+    c = part["corners"]
+    areas = 0.5 * np.linalg.norm(np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]), axis=1)
+    assert areas[part["materials"] == 2].sum() == pytest.approx(painting.material_areas()[2], rel=1e-12)
+    assert set(part["base_of"]) == set(changed)
+    painting.undo()
+    assert set(painting.changed_triangles()) >= set(changed)
+    with pytest.raises(shotpaint.InvalidInputError, match="entry 0"):
+        painting.leaf_triangles([len(triangles)])

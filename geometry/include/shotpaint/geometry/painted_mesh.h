@@ -93,6 +93,11 @@ class PaintedMesh {
 
   bool undo();
   bool redo();
+
+  // For displays that redraw only what changed (SubdivisionForest::track_changes):
+  // the base triangles whose leaves changed since the last call, ascending.
+  void track_changes(bool on) { forest_.track_changes(on); }
+  std::vector<NodeId> take_changed_roots() { return forest_.take_changed_roots(); }
   const PaintHistory& history() const { return history_; }
 
   // Area per material id over all leaves.

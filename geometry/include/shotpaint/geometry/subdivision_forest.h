@@ -87,6 +87,14 @@ class SubdivisionForest {
   // The leaf of tree `root` containing `point` (taken in the base triangle's plane).
   NodeId locate_leaf(NodeId root, const Vec3& point) const;
 
+  // For displays that redraw only what changed: while tracking is on, every
+  // edit (painting, refining, merging, undo and redo alike) marks the base
+  // triangle it happened in. take_changed_roots() returns the marked ones,
+  // ascending, and clears the marks. Turning tracking on clears them too.
+  void track_changes(bool on);
+  bool tracking_changes() const { return tracking_; }
+  std::vector<NodeId> take_changed_roots();
+
   // Edit log: while a log is attached every primitive edit is appended to it.
   void attach_log(EditLog* log) { log_ = log; }
   void apply(const ForestEdit& edit);          // redo one edit
@@ -139,6 +147,10 @@ class SubdivisionForest {
   void log(const ForestEdit& edit) {
     if (log_) log_->push_back(edit);
   }
+  void note_changed(NodeId id) {
+    if (tracking_) mark_root_of(id);
+  }
+  void mark_root_of(NodeId id);
 
   std::size_t base_triangle_count_ = 0;
   std::size_t base_vertex_count_ = 0;
@@ -148,6 +160,9 @@ class SubdivisionForest {
   std::vector<NodeId> free_blocks_;
   std::vector<VertexId> free_vertices_;
   EditLog* log_ = nullptr;
+  bool tracking_ = false;
+  std::vector<std::uint8_t> changed_mark_;  // per base triangle, while tracking
+  std::vector<NodeId> changed_roots_;
 };
 
 }  // namespace shotpaint
