@@ -1,0 +1,413 @@
+"""The painted part: a FeaturePython document object holding a Shotpaint
+painting, and the functions the GUI and scripts paint it through.
+
+What the document keeps (storage.py): the base mesh and, for a CAD part, its
+BRep text, written once; the painting's codes, written lazily (a stroke only
+marks them stale; they are written when the document is saved, or by
+flush()). The live shotpaint.Painting exists only in memory and is rebuilt
+from those files when the document is reopened. Undo history does not
+survive reopening.
+"""
+
+import os
+
+import FreeCAD as App
+
+import shotpaint
+
+from . import palette, storage
+
+TYPE = "Shotpaint::PaintedPart"
+CAD_EXTENSIONS = (".step", ".stp", ".iges", ".igs", ".brep", ".brp")
+MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".3mf")
+LISTENER_KINDS = ("sample", "stroke", "undo", "redo", "restore", "replace")
+RADIUS_OF_DIAGONAL = 0.02
+DESCRIPTION = ("Shotpaint painted part: open it with the Shotpaint workbench installed to "
+               "paint; its painting is kept in BaseMesh and PaintData")
+
+
+class PaintedPartError(shotpaint.InvalidInputError):
+    """An object or file that cannot become, or is not, a painted part."""
+
+
+class PaintedPart:
+    """The proxy of a painted part (an App::FeaturePython object)."""
+
+    Type = TYPE
+
+    def __init__(self, obj):
+        self._start_runtime()
+        obj.Proxy = self
+        _add_properties(obj)
+
+    def _start_runtime(self):
+        self.painting = None      # the live shotpaint.Painting
+        self.listeners = []
+        self.codes_dirty = False  # PaintData is older than the painting
+        self.cad = None           # shotpaint.CadPart with the painted tessellation
+        self.last_split = None    # (CadSplit or MeshSplit, settings) of the last split
+        self.load_error = ""
+
+    # FreeCAD 0.20.2 with Python 3.11 calls one pair or the other.
+    def __getstate__(self):
+        return {"Type": TYPE, "Format": storage.FORMAT_VERSION}
+
+    def __setstate__(self, state):
+        self._start_runtime()
+
+    def dumps(self):
+        return self.__getstate__()
+
+    def loads(self, state):
+        self.__setstate__(state)
+
+    def execute(self, obj):
+        pass
+
+    def onDocumentRestored(self, obj):
+        self._start_runtime()
+        try:
+            base = storage.read_base(obj.BaseMesh)
+            painting = shotpaint.Painting(base["points"], base["triangles"])
+            codes = storage.read_codes(obj.PaintData, len(base["triangles"]))
+            resampled = painting.from_codes(codes)
+            if resampled:
+                App.Console.PrintWarning(f"Shotpaint: {resampled} triangles of {obj.Label} were "
+                                         "resampled while reading its painting\n")
+            self.painting = painting
+        except (shotpaint.Error, storage.StorageError, ValueError) as e:
+            self.load_error = f"the painting of {obj.Label} could not be restored: {e}"
+            App.Console.PrintError(f"Shotpaint: {self.load_error}\n")
+        _attach_view_provider(obj)
+        _notify(obj, "restore")
+
+
+def _add_properties(obj):
+    group = "Shotpaint"
+    obj.addProperty("App::PropertyLink", "Source", group, "The object the painting was made from")
+    obj.addProperty("App::PropertyString", "SourceFile", group, "The file it was imported from")
+    obj.addProperty("App::PropertyEnumeration", "SourceKind", group, "cad: a B-rep solid; mesh: a mesh")
+    obj.SourceKind = ["cad", "mesh"]
+    obj.addProperty("App::PropertyFileIncluded", "BaseMesh", group,
+                    "The mesh the painting lives on (and the part's BRep)")
+    obj.addProperty("App::PropertyFileIncluded", "PaintData", group, "The painting's codes")
+    obj.addProperty("App::PropertyInteger", "PaintRevision", group, "Counts the changes to the painting")
+    obj.addProperty("App::PropertyLength", "Radius", group, "The brush's radius")
+    palette.add_properties(obj)
+    obj.addProperty("App::PropertyEnumeration", "SplitMode", group,
+                    "skin: a skin under each painted region; cut: cut along the boundaries")
+    obj.SplitMode = ["skin", "cut"]
+    obj.addProperty("App::PropertyLength", "SkinThickness", group, "The skin's thickness")
+    obj.addProperty("App::PropertyVector", "CutDirection", group,
+                    "The cut's sweep direction; zero: each region's mean normal")
+    obj.addProperty("App::PropertyString", "SplitReport", group, "The last split's checks (JSON)")
+    obj.addProperty("App::PropertyLink", "BoundaryGroup", group, "The boundary wires")
+    obj.addProperty("App::PropertyLink", "BodyGroup", group, "The split bodies")
+    for name in ("SourceFile", "SourceKind", "BaseMesh", "PaintData", "SplitReport"):
+        obj.setEditorMode(name, 1)
+    for name in ("PaintRevision", "BoundaryGroup", "BodyGroup"):
+        obj.setEditorMode(name, 2)
+
+
+def _attach_view_provider(obj):
+    if not App.GuiUp or obj.ViewObject is None:
+        return
+    try:
+        from . import view_provider
+        view_provider.ViewProviderPaintedPart(obj.ViewObject)
+    except Exception as e:  # the display must never stop the document from loading
+        App.Console.PrintError(f"Shotpaint: cannot show {obj.Label}: {e}\n")
+
+
+def is_painted_part(obj):
+    return getattr(getattr(obj, "Proxy", None), "Type", None) == TYPE
+
+
+def _proxy(obj):
+    if not is_painted_part(obj):
+        label = getattr(obj, "Label", repr(obj))
+        raise PaintedPartError(f"{label} is not a Shotpaint painted part")
+    return obj.Proxy
+
+
+# ---- Making one -------------------------------------------------------------
+
+def _shape_solids(source):
+    import Part
+    shape = getattr(source, "Shape", None)
+    if not isinstance(shape, Part.Shape):
+        return None
+    if shape.isNull():
+        raise PaintedPartError(f"{source.Label} has an empty shape: nothing to paint")
+    solids = shape.Solids
+    if not solids:
+        raise PaintedPartError(f"{source.Label} holds no solid (its shape is a {shape.ShapeType}); "
+                               "Shotpaint paints closed solids and meshes")
+    return solids[0] if len(solids) == 1 else Part.makeCompound(solids)
+
+
+def _mesh_arrays(mesh, label):
+    import numpy as np
+    if mesh.CountFacets == 0:
+        raise PaintedPartError(f"{label} is an empty mesh: it has no triangles to paint")
+    points, facets = mesh.Topology  # placement applied
+    return (np.array([tuple(p) for p in points], dtype=np.float64),
+            np.array(facets, dtype=np.uint32).reshape(-1, 3))
+
+
+def create_painted_part(doc, source_obj):
+    """A painted part made from a Part object holding solids, or a mesh object."""
+    if source_obj is None:
+        raise PaintedPartError("select a Part or Mesh object to paint")
+    label = source_obj.Label
+    if source_obj.isDerivedFrom("Mesh::Feature"):
+        points, triangles = _mesh_arrays(source_obj.Mesh, label)
+        obj = _new(doc, f"{label} painted", "mesh", shotpaint.Painting(points, triangles))
+    else:
+        shape = _shape_solids(source_obj)
+        if shape is None:
+            raise PaintedPartError(f"{label} ({source_obj.TypeId}) is neither a mesh nor a solid; "
+                                   "select a Part or Mesh object")
+        part = shotpaint.CadPart.from_brep_text(shape.exportBrepToString())
+        obj = _new_cad(doc, f"{label} painted", part, label)
+    obj.Source = source_obj
+    if App.GuiUp and source_obj.ViewObject is not None:
+        source_obj.ViewObject.Visibility = False
+    return obj
+
+
+def import_painted_part(doc, path):
+    """A painted part read from a CAD file or a mesh file; a painted 3MF keeps its paint."""
+    path = os.fspath(path)
+    name, ext = os.path.splitext(os.path.basename(path))
+    ext = ext.lower()
+    if ext in CAD_EXTENSIONS:
+        obj = _new_cad(doc, name, shotpaint.CadPart.read(path), os.path.basename(path))
+    elif ext in MESH_EXTENSIONS:
+        points, triangles = shotpaint.read_mesh(path)
+        if len(triangles) == 0:
+            raise PaintedPartError(f"{path} holds an empty mesh")
+        painting = shotpaint.Painting(points, triangles)
+        codes, materials = None, {}
+        if ext == ".3mf":
+            from . import threemf
+            codes, materials, note = threemf.read_paint(path, len(triangles))
+            if note:
+                App.Console.PrintWarning(f"Shotpaint: {path}: {note}\n")
+            if codes is not None:
+                painting.from_codes(codes)
+        obj = _new(doc, name, "mesh", painting)
+        if codes is not None:
+            areas = painting.material_areas()
+            used = {i: m for i, m in materials.items() if i < len(areas) and areas[i] > 0}
+            palette.from_3mf_materials(obj, used)
+            _changed(obj)
+            flush(obj)
+    else:
+        raise PaintedPartError(f"{path}: Shotpaint imports {', '.join(CAD_EXTENSIONS + MESH_EXTENSIONS)}")
+    obj.SourceFile = path
+    return obj
+
+
+def _new_cad(doc, label, part, what):
+    part.check(what)
+    painting = part.tessellate()
+    obj = _new(doc, label, "cad", painting, part.brep_text(), part.face_of)
+    obj.Proxy.cad = part
+    return obj
+
+
+def _new(doc, label, kind, painting, brep_text="", face_of=None):
+    obj = doc.addObject("App::FeaturePython", "PaintedPart")
+    proxy = PaintedPart(obj)
+    obj.Label = label
+    obj.Label2 = DESCRIPTION
+    obj.SourceKind = kind
+    base = storage.write_base(painting.base_points, painting.base_triangles, kind, brep_text, face_of)
+    obj.BaseMesh = base
+    storage.discard(base)
+    proxy.painting = painting
+    proxy.codes_dirty = True
+    flush(obj)
+    diagonal = painting.diagonal
+    obj.Radius = RADIUS_OF_DIAGONAL * diagonal
+    obj.SkinThickness = max(0.01 * diagonal, 1e-6)
+    _attach_view_provider(obj)
+    doc.recompute()
+    return obj
+
+
+# ---- The painting -------------------------------------------------------------
+
+def painting_of(obj):
+    """The live shotpaint.Painting of a painted part."""
+    proxy = _proxy(obj)
+    if proxy.painting is None:
+        raise PaintedPartError(proxy.load_error or f"{obj.Label} has no painting")
+    return proxy.painting
+
+
+def cad_part_of(obj):
+    """The shotpaint.CadPart of a CAD painted part, tessellated exactly as the
+    painting's mesh (what CadPart.split needs)."""
+    proxy = _proxy(obj)
+    if obj.SourceKind != "cad":
+        raise PaintedPartError(f"{obj.Label} is a mesh, not a CAD part")
+    if proxy.cad is None:
+        import numpy as np
+        base = storage.read_base(obj.BaseMesh)
+        part = shotpaint.CadPart.from_brep_text(base["brep"])
+        again = part.tessellate()
+        if not (np.array_equal(again.base_points, base["points"])
+                and np.array_equal(again.base_triangles, base["triangles"])):
+            raise PaintedPartError(
+                f"the part of {obj.Label} now tessellates differently from the mesh it was painted "
+                "on (another OpenCASCADE?), so it cannot be split; paint a new painted part")
+        proxy.cad = part
+    return proxy.cad
+
+
+def flush(obj):
+    """Writes the painting's codes to PaintData if they are stale; True if written."""
+    proxy = _proxy(obj)
+    if proxy.painting is None or not proxy.codes_dirty:
+        return False
+    path = storage.write_codes(proxy.painting.to_codes())
+    try:
+        target = _own_paint_file(obj)
+        if target:
+            # The property's own copy is rewritten in place: assigning a new
+            # file fails while FreeCAD is saving (slotStartSaveDocument).
+            storage.replace_file(path, target)
+        else:
+            obj.PaintData = path
+    finally:
+        storage.discard(path)
+    proxy.codes_dirty = False
+    return True
+
+
+def _own_paint_file(obj):
+    """The document's copy of PaintData. During "Save As" FreeCAD has already
+    moved it to the new transient folder while the property still names the
+    old one, so look there too."""
+    current = obj.PaintData
+    if not current:
+        return ""
+    for candidate in (current, os.path.join(obj.Document.TransientDir, os.path.basename(current))):
+        if os.path.isfile(candidate):
+            return candidate
+    return ""
+
+
+def materials_of(obj):
+    _proxy(obj)
+    return palette.materials_of(obj)
+
+
+def set_material(obj, id, name=None, color=None):  # noqa: A002 (the shared API's name)
+    _proxy(obj)
+    return palette.set_material(obj, id, name=name, color=color)
+
+
+def add_listener(obj, callback):
+    """callback(obj, kind) after each change, kind one of LISTENER_KINDS."""
+    _proxy(obj).listeners.append(callback)
+
+
+def remove_listener(obj, callback):
+    listeners = _proxy(obj).listeners
+    if callback in listeners:
+        listeners.remove(callback)
+
+
+def _notify(obj, kind):
+    for callback in list(obj.Proxy.listeners):
+        try:
+            callback(obj, kind)
+        except Exception as e:  # one broken listener must not stop painting
+            App.Console.PrintError(f"Shotpaint: a {kind} listener failed: {e}\n")
+
+
+def _changed(obj):
+    """Marks the painting changed: codes stale, document modified."""
+    obj.Proxy.codes_dirty = True
+    obj.PaintRevision = obj.PaintRevision + 1
+    obj.purgeTouched()
+
+
+def begin_stroke(obj):
+    painting_of(obj).begin_stroke()
+
+
+def add_sample(obj, point, radius, material):
+    result = painting_of(obj).add_sample(point, radius, material)
+    _notify(obj, "sample")
+    return result
+
+
+def end_stroke(obj):
+    changed = painting_of(obj).end_stroke()
+    if changed:
+        _changed(obj)
+    _notify(obj, "stroke")
+    return changed
+
+
+def paint(obj, points, radius, material):
+    """One whole stroke through points; the kernel's result dict."""
+    result = painting_of(obj).paint(points, radius, material)
+    if result.get("contact", True):
+        _changed(obj)
+    _notify(obj, "stroke")
+    return result
+
+
+def _history(obj, kind):
+    painting = painting_of(obj)
+    done = painting.undo() if kind == "undo" else painting.redo()
+    if done:
+        _changed(obj)
+        _notify(obj, kind)
+    return done
+
+
+def undo(obj):
+    return _history(obj, "undo")
+
+
+def redo(obj):
+    return _history(obj, "redo")
+
+
+def filter_corners(obj, threshold_degrees=135.0):
+    """The kernel's sharp-corner filter (one undo step)."""
+    result = painting_of(obj).filter_corners(threshold_degrees)
+    _changed(obj)
+    _notify(obj, "replace")
+    return result
+
+
+def replace_painting(obj, codes):
+    """Replaces the whole painting by codes (Painting.to_codes); clears undo."""
+    resampled = painting_of(obj).from_codes(codes)
+    _changed(obj)
+    _notify(obj, "replace")
+    return resampled
+
+
+class _SaveObserver:
+    """Writes stale codes just before a document is saved."""
+
+    def slotStartSaveDocument(self, doc, filename):
+        for obj in doc.Objects:
+            if is_painted_part(obj):
+                try:
+                    flush(obj)
+                except Exception as e:
+                    App.Console.PrintError(f"Shotpaint: could not store the painting of "
+                                           f"{obj.Label}: {e}\n")
+
+
+_save_observer = _SaveObserver()
+App.addDocumentObserver(_save_observer)
