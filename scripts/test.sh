@@ -8,6 +8,7 @@ scripts/setup.sh test
 
 echo "== release build and tests"
 scripts/build.sh release
+scripts/install_workbench.sh --build build/release
 ctest --test-dir build/release --output-on-failure -j 2
 
 echo "== sanitizer build and kernel tests"

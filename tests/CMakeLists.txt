@@ -91,4 +91,13 @@ if(TARGET _shotpaint)
   set_tests_properties(plugin_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${SHOTPAINT_PYTHON_DIR};SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
     TIMEOUT 600)
+  # The workbench in the real FreeCAD 0.20.2: headless, and its GUI under Xvfb.
+  find_program(FREECADCMD freecadcmd)
+  if(FREECADCMD)
+    add_test(NAME freecad_tests
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/freecad_workbench/run_tests.sh --build ${CMAKE_BINARY_DIR})
+    set_tests_properties(freecad_tests PROPERTIES
+      ENVIRONMENT "SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
+      TIMEOUT 900)
+  endif()
 endif()

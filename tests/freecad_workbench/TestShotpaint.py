@@ -1,7 +1,7 @@
 """Headless tests of the Shotpaint workbench's document side, in the real
 FreeCAD 0.20.2: `freecadcmd -t TestShotpaint` (run_tests.sh sets it up).
 
-Real inputs: the meshes in SHOTPAINT_MESH_DIR (default /work/shared/data/meshes)
+Real inputs: the meshes in SHOTPAINT_MESH_DIR (default ../shared/data/meshes beside the repository)
 and OCCT's screw.step. Timings go to the console, and as JSON to
 SHOTPAINT_FREECAD_TIMINGS when that names a file.
 """
@@ -24,7 +24,8 @@ import Part
 import shotpaint
 from shotpaint_freecad import document, palette, results
 
-MESH_DIR = os.environ.get("SHOTPAINT_MESH_DIR", "/work/shared/data/meshes")
+MESH_DIR = os.environ.get(
+    "SHOTPAINT_MESH_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../../shared/data/meshes"))
 BUNNY = os.path.join(MESH_DIR, "stanford-bunny.obj")
 SCREW = "/usr/share/opencascade/data/step/screw.step"
 BOX = (80.0, 40.0, 20.0)

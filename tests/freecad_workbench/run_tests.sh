@@ -23,7 +23,7 @@ fi
 
 scratch="$(mktemp -d "${TMPDIR:-/tmp}/shotpaint_freecad_tests.XXXXXX")"
 trap 'rm -rf "$scratch"' EXIT
-export SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR:-/work/shared/data/meshes}"
+export SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR:-$root/../shared/data/meshes}"
 # FreeCAD honours PYTHONPATH, so the test modules are found where they are.
 export PYTHONPATH="$here${PYTHONPATH:+:$PYTHONPATH}"
 
