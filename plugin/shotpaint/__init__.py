@@ -14,14 +14,15 @@ kernel's message: :class:`InvalidInputError` and :class:`ParseError` are also
 ``ValueError``, :class:`IoError` is also ``OSError``.
 """
 
-from ._shotpaint import Error, InvalidInputError, IoError, ParseError, TopologyError
+from ._shotpaint import DeviceError, Error, InvalidInputError, IoError, ParseError, TopologyError
 from .meshes import read_mesh
 from .painting import MATERIAL_COUNT, Painting
 from .boundaries import Boundary, boundaries
 from .cad import CadPart, CadSplit, MeshSplit, split_mesh
+from .haptics import HapticSession
 
 __all__ = [
-    "Error", "InvalidInputError", "IoError", "ParseError", "TopologyError",
+    "DeviceError", "Error", "InvalidInputError", "IoError", "ParseError", "TopologyError",
     "read_mesh", "Painting", "MATERIAL_COUNT", "Boundary", "boundaries",
-    "CadPart", "CadSplit", "MeshSplit", "split_mesh",
+    "CadPart", "CadSplit", "MeshSplit", "split_mesh", "HapticSession",
 ]

@@ -18,5 +18,7 @@ void bind_boundaries(pybind11::module_& m);
 void bind_cad(pybind11::module_& m);
 // Splitting a painted closed mesh.
 void bind_mesh_split(pybind11::module_& m);
+// A haptic session: the force loop and the paint loop on a painting.
+void bind_haptics(pybind11::module_& m);
 
 }  // namespace shotpaint::python

@@ -11,4 +11,5 @@ PYBIND11_MODULE(_shotpaint, m) {
   shotpaint::python::bind_boundaries(m);
   shotpaint::python::bind_cad(m);
   shotpaint::python::bind_mesh_split(m);
+  shotpaint::python::bind_haptics(m);
 }
