@@ -55,14 +55,7 @@ BrepSplitResult split_cad(const BrepPart& part, const TessellatedPart& tess, Pai
   BrepSplitOptions o;
   o.mode = split_mode_of(mode);
   o.thickness = thickness;
-  if (!direction.empty()) {
-    if (direction.size() != 3) throw InvalidInputError("direction: give three numbers x, y, z");
-    o.direction = Vec3(direction[0], direction[1], direction[2]);
-    if (!o.direction.allFinite() || !(o.direction.norm() > 0.0)) {
-      throw InvalidInputError("direction: not a direction");
-    }
-    o.direction.normalize();
-  }
+  o.direction = split_direction_of(direction);
   o.on_step = step_callback(on_step);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;

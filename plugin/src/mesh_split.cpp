@@ -25,14 +25,7 @@ MeshSplitResult split(PaintedMesh& painting, const py::list& materials, const st
   MeshSplitOptions o;
   o.mode = split_mode_of(mode);
   o.thickness = thickness;
-  if (!direction.empty()) {
-    if (direction.size() != 3) throw InvalidInputError("direction: give three numbers x, y, z");
-    o.direction = Vec3(direction[0], direction[1], direction[2]);
-    if (!o.direction.allFinite() || !(o.direction.norm() > 0.0)) {
-      throw InvalidInputError("direction: not a direction");
-    }
-    o.direction.normalize();
-  }
+  o.direction = split_direction_of(direction);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;
   painting.settle();

@@ -32,4 +32,12 @@ SplitMode split_mode_of(const std::string& text) {
   throw InvalidInputError("mode: \"" + text + "\" is neither skin nor cut");
 }
 
+Vec3 split_direction_of(const std::vector<double>& xyz) {
+  if (xyz.empty()) return Vec3::Zero();
+  if (xyz.size() != 3) throw InvalidInputError("direction: give three numbers x, y, z");
+  const Vec3 d(xyz[0], xyz[1], xyz[2]);
+  if (!d.allFinite() || !(d.norm() > 0.0)) throw InvalidInputError("direction: not a direction");
+  return d.normalized();
+}
+
 }  // namespace shotpaint::python
