@@ -99,5 +99,13 @@ if(TARGET _shotpaint)
     set_tests_properties(freecad_tests PROPERTIES
       ENVIRONMENT "SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
       TIMEOUT 900)
+    find_program(XVFB_RUN xvfb-run)
+    if(XVFB_RUN)
+      add_test(NAME freecad_gui_tests
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/freecad_workbench/run_gui_tests.sh --build ${CMAKE_BINARY_DIR})
+      set_tests_properties(freecad_gui_tests PROPERTIES
+        ENVIRONMENT "SHOTPAINT_MESH_DIR=${SHOTPAINT_MESH_DIR}"
+        TIMEOUT 900)
+    endif()
   endif()
 endif()

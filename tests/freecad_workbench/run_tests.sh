@@ -45,11 +45,6 @@ if [ "$status" -ne 0 ] || ! grep -q '^OK' "$log"; then
   failed=1
 fi
 
-# ---- GUI: under Xvfb (TestShotpaintGui, added by the GUI side) ------------------
-# Give it its own HOME like the headless run above, e.g.
-#   HOME="$scratch/gui" "$root/scripts/install_workbench.sh" --build "$build"
-#   QTWEBENGINE_DISABLE_SANDBOX=1 HOME="$scratch/gui" \
-#     xvfb-run -a -s "-screen 0 1280x1024x24" freecad -t TestShotpaintGui
-# and set failed=1 when it fails.
+# The GUI tests run under Xvfb from run_gui_tests.sh (ctest: freecad_gui_tests).
 
 exit "$failed"

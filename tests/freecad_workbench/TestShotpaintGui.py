@@ -1,0 +1,335 @@
+"""GUI tests of the Shotpaint workbench, run inside FreeCAD under Xvfb:
+
+    xvfb-run -a -s "-screen 0 1280x1024x24" freecad -t TestShotpaintGui
+
+(own HOME, QTWEBENGINE_DISABLE_SANDBOX=1; run_gui_tests.sh does all that).
+A stroke is driven with real QMouseEvents posted to the 3D view's
+QOpenGLWidget, on the 69k-triangle Stanford bunny. Environment:
+    SHOTPAINT_MESH_DIR      folder holding stanford-bunny.obj
+    SHOTPAINT_SCREENSHOTS   where the before/after PNGs go (default: a temp dir)
+    SHOTPAINT_TIMINGS       optional JSON file for the measured times
+"""
+
+import json
+import os
+import tempfile
+import time
+import unittest
+
+import numpy as np
+import FreeCAD
+import FreeCADGui as Gui
+from PySide2 import QtCore, QtGui, QtWidgets
+
+MESH_DIR = os.environ.get("SHOTPAINT_MESH_DIR", "/work/shared/data/meshes")
+SHOTS = os.environ.get("SHOTPAINT_SCREENSHOTS") or tempfile.mkdtemp(prefix="shotpaint_shots_")
+STROKE_SAMPLES = 40
+
+
+def settle(seconds=0.05):
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        QtWidgets.QApplication.processEvents()
+
+
+def mouse(widget, kind, x, y, buttons):
+    button = QtCore.Qt.LeftButton if kind != QtCore.QEvent.MouseMove else QtCore.Qt.NoButton
+    pos = QtCore.QPointF(x, y)
+    return QtGui.QMouseEvent(kind, pos, widget.mapToGlobal(pos.toPoint()), button, buttons,
+                             QtCore.Qt.NoModifier)
+
+
+def report_text():
+    texts = [w.toPlainText() for w in Gui.getMainWindow().findChildren(QtWidgets.QTextEdit)]
+    return "\n".join(texts)
+
+
+class TestShotpaintGui(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        from shotpaint_freecad import document, gui_paint_tool
+        cls.document, cls.tool_module = document, gui_paint_tool
+        Gui.getMainWindow().showMaximized()
+        Gui.activateWorkbench("ShotpaintWorkbench")
+        cls.doc = FreeCAD.newDocument("ShotpaintGui")
+        import Mesh
+        mesh = cls.doc.addObject("Mesh::Feature", "Bunny")
+        mesh.Mesh = Mesh.Mesh(os.path.join(MESH_DIR, "stanford-bunny.obj"))
+        cls.doc.recompute()
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(mesh)
+        Gui.runCommand("Shotpaint_MakePaintedPart")
+        parts = [o for o in cls.doc.Objects if document.is_painted_part(o)]
+        assert len(parts) == 1, "the make-painted-part command made no painted part"
+        cls.part = parts[0]
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(cls.part)
+        cls.view = Gui.ActiveDocument.ActiveView
+        cls.view.viewTop()  # the bunny stands on +Y: seen from +Z it shows its side
+        cls.view.fitAll()
+        settle(0.5)
+        cls.widget = gui_paint_tool.gl_widget()
+
+    def _frame_stamps(self):
+        """A list that gets the time of every frame drawing the painted part
+        (a Coin callback node at the end of its view provider's root)."""
+        from pivy import coin
+        stamps, self.frame_starts = [], []
+
+        def stamp(into):
+            def on_traverse(user_data, action):
+                if action.isOfType(coin.SoGLRenderAction.getClassTypeId()):
+                    into.append(time.perf_counter())
+            return on_traverse
+        root = self.part.ViewObject.Proxy.root
+        self._frame_nodes = []  # keep the nodes and Python callbacks alive
+        for into, insert in ((self.frame_starts, lambda n: root.insertChild(n, 0)),
+                             (stamps, root.addChild)):
+            node, fn = coin.SoCallback(), stamp(into)
+            node.setCallback(fn)
+            insert(node)
+            self._frame_nodes.append((node, fn))
+        return stamps
+
+    def _save_window(self, path):
+        """The whole window (menus, toolbar, task panel) with the 3D view pasted
+        in: a window grab leaves the OpenGL view empty."""
+        main = Gui.getMainWindow()
+        picture = main.grab().toImage()
+        view_png = os.path.join(tempfile.mkdtemp(), "view.png")
+        self.view.saveImage(view_png, self.widget.width(), self.widget.height(), "Current")
+        painter = QtGui.QPainter(picture)
+        painter.drawImage(self.widget.mapTo(main, QtCore.QPoint(0, 0)), QtGui.QImage(view_png))
+        painter.end()
+        picture.save(path)
+
+    def test_1_workbench_is_active(self):
+        self.assertEqual(Gui.activeWorkbench().name(), "ShotpaintWorkbench")
+        for name in ("Shotpaint_Paint", "Shotpaint_Undo", "Shotpaint_Split"):
+            self.assertIn(name, Gui.listCommands())
+        self.assertIsNotNone(self.widget)
+        overlay = self.part.ViewObject.Proxy.overlay
+        self.assertEqual(overlay.used, 69451)  # one face per base triangle before painting
+
+    def test_2_stroke_paints_the_faces_under_it_and_undo_clears_them(self):
+        painting = self.document.painting_of(self.part)
+        overlay = self.part.ViewObject.Proxy.overlay
+        self.assertEqual(np.asarray(painting.material_areas())[1:].sum(), 0.0)
+        Gui.Selection.clearSelection()  # else the picture shows the selection colour
+        settle(0.1)
+        Gui.runCommand("Shotpaint_Paint")  # acts on the document's only painted part
+        settle(0.2)
+        tool = self.tool_module.active_tool()
+        self.assertIsNotNone(tool, "the paint command started no tool")
+        self.view.saveImage(os.path.join(SHOTS, "workbench_before.png"), 1280, 960, "White")
+        self._save_window(os.path.join(SHOTS, "workbench_window_before.png"))
+        camera_before = self.view.getCameraNode().orientation.getValue().getValue()
+        w, h = self.widget.width(), self.widget.height()
+        xs = np.linspace(0.40 * w, 0.60 * w, STROKE_SAMPLES)
+        y = 0.55 * h
+        left = QtCore.Qt.LeftButton
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, xs[0], y, left))
+        settle(0.05)
+        self.assertTrue(tool.dragging, "the press on the bunny did not start a stroke")
+        latencies, renders, after_callback = [], [], []
+        rebuilds_before = overlay.rebuild_count
+        frames = self._frame_stamps()
+        for x in xs[1:]:
+            n, nf = len(tool.samples), len(frames)
+            t0 = time.perf_counter()
+            tool.event_sent_at = t0
+            # sendEvent: delivered now; then wait for the frame showing it
+            QtWidgets.QApplication.sendEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseMove, x, y, left))
+            t1 = time.perf_counter()
+            while len(frames) == nf and time.perf_counter() < t1 + 2.0:
+                QtWidgets.QApplication.processEvents()
+            # QOpenGLWidget draws into its framebuffer; the window composes it
+            # on the screen in the events that follow.
+            QtWidgets.QApplication.processEvents()
+            QtWidgets.QApplication.processEvents()
+            t2 = time.perf_counter()
+            if len(tool.samples) > n and len(frames) > nf:
+                latencies.append((t2 - t0) * 1e3)
+                renders.append((t2 - t1) * 1e3)
+                after_callback.append((t1 - tool.timings[-1]["done_at"]) * 1e3)
+        piecewise = (overlay.update_count, overlay.rebuild_count)
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, xs[-1], y, QtCore.Qt.NoButton))
+        settle(0.2)
+        self.assertFalse(tool.dragging)
+        self.assertEqual(Gui.Selection.getSelection(), [], "the stroke's release selected the part")
+        idle = []  # FreeCAD redrawing the same picture: the frame time alone
+        for _ in range(10):
+            nf, t0 = len(frames), time.perf_counter()
+            self.view.redraw()
+            while len(frames) == nf and time.perf_counter() < t0 + 2.0:
+                QtWidgets.QApplication.processEvents()
+            idle.append((time.perf_counter() - t0) * 1e3)
+        self.idle_frames = idle
+        camera_after = self.view.getCameraNode().orientation.getValue().getValue()
+        self.assertTrue(np.allclose(camera_before, camera_after), "the view rotated while painting")
+
+        areas = np.asarray(painting.material_areas())
+        self.assertGreater(areas[1], 0.0)
+        self.assertEqual(areas[2:].sum(), 0.0)
+        # The faces under the stroke: leaves well inside the swept sphere are
+        # paint 1, leaves well outside it are still the base.
+        leaves = painting.leaves()
+        corners = leaves["points"][leaves["triangles"]]  # (T, 3, 3)
+        samples = np.asarray(tool.samples)
+        dist = np.full(corners.shape[:2], np.inf)
+        for s in samples:
+            dist = np.minimum(dist, np.linalg.norm(corners - s, axis=2))
+        mats = leaves["materials"]
+        inside = dist.max(axis=1) < 0.5 * tool.radius
+        outside = dist.min(axis=1) > 1.05 * tool.radius
+        self.assertGreater(inside.sum(), 100)
+        self.assertTrue((mats[inside] == 1).all(), "faces under the stroke were not painted")
+        self.assertTrue((mats[outside] == 0).all(), "faces away from the stroke were painted")
+        # The picture shows what the kernel holds: overlay areas per material.
+        xyz = overlay.coin_face_corners()
+        face_area = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
+        shown = np.bincount(overlay.face_materials(), weights=face_area, minlength=16)
+        self.assertTrue(np.allclose(shown[:15], areas[:15], rtol=1e-4, atol=1e-12))
+        # Each sample updated the overlay piecewise; nothing rebuilt it during the stroke.
+        self.assertGreaterEqual(piecewise[0], len(latencies))
+        self.assertEqual(piecewise[1], rebuilds_before)
+        settle(0.2)
+        self.view.saveImage(os.path.join(SHOTS, "workbench_after.png"), 1280, 960, "White")
+        self._save_window(os.path.join(SHOTS, "workbench_window.png"))
+
+        rebuilds = overlay.rebuild_count
+        Gui.runCommand("Shotpaint_Undo")
+        settle(0.2)
+        self.assertEqual(np.asarray(painting.material_areas())[1:].sum(), 0.0)
+        self.assertEqual(overlay.rebuild_count, rebuilds + 1)
+        self.assertEqual(overlay.face_materials().max(), 0)
+        self.view.saveImage(os.path.join(SHOTS, "workbench_undone.png"), 1280, 960, "White")
+        self.after_callback = after_callback
+        self._report_times(latencies, renders, tool.timings)
+
+    def _report_times(self, latencies, renders, timings):
+        def stats(values):
+            v = np.asarray(values)
+            return {"p50": float(np.percentile(v, 50)), "p90": float(np.percentile(v, 90)),
+                    "max": float(v.max()), "n": int(len(v))}
+        result = {"stroke_to_picture_ms": stats(latencies),
+                  "callback_return_to_frame_drawn_ms": stats(renders),
+                  "unchanged_redraw_ms": stats(self.idle_frames),
+                  "callback_to_event_return_ms": stats(self.after_callback),
+                  "event_to_callback_ms": stats([t["enter_s"] * 1e3 for t in timings]),
+                  "pick_ms": stats([t["pick_ms"] for t in timings]),
+                  "paint_and_overlay_ms": stats([t["paint_ms"] for t in timings]),
+                  "view_px": [self.widget.width(), self.widget.height()],
+                  "base_triangles": 69451, "screenshots": SHOTS}
+        FreeCAD.Console.PrintMessage("Shotpaint GUI timings: " + json.dumps(result) + "\n")
+        print("Shotpaint GUI timings:", json.dumps(result))
+        if os.environ.get("SHOTPAINT_TIMINGS"):
+            with open(os.environ["SHOTPAINT_TIMINGS"], "w") as f:
+                json.dump(result, f, indent=1)
+
+    def test_3_tool_leaves_navigation_radius_wheel_and_escape(self):
+        Gui.runCommand("Shotpaint_Paint")
+        settle(0.2)
+        tool = self.tool_module.active_tool()
+        strokes = self.document.painting_of(self.part).undo_count
+        # A press off the part is left to the navigation: no stroke.
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, 5, 5, QtCore.Qt.LeftButton))
+        settle(0.05)
+        self.assertFalse(tool.dragging)
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, 5, 5, QtCore.Qt.NoButton))
+        settle(0.05)
+        self.assertEqual(self.document.painting_of(self.part).undo_count, strokes)
+        # The fast parallel-ray pick finds the point Coin's pick action finds.
+        tool.verify_pick = []
+        w, h = self.widget.width(), self.widget.height()
+        for x in np.linspace(0.40 * w, 0.60 * w, 8):
+            QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseMove, x, 0.55 * h, QtCore.Qt.NoButton))
+            settle(0.02)
+        pairs = [(a, b) for a, b in tool.verify_pick if a is not None or b is not None]
+        self.assertGreaterEqual(len(pairs), 6)
+        for ours, theirs in pairs:
+            self.assertIsNotNone(ours)
+            self.assertIsNotNone(theirs)
+            self.assertLess(np.linalg.norm(np.subtract(ours, theirs)), 1e-4 * tool.painting_diagonal)
+        tool.verify_pick = None
+        r0 = tool.radius
+        centre = QtCore.QPointF(self.widget.width() / 2, self.widget.height() / 2)
+        wheel = QtGui.QWheelEvent(centre, self.widget.mapToGlobal(centre.toPoint()), QtCore.QPoint(0, 0),
+                                  QtCore.QPoint(0, 120), QtCore.Qt.NoButton, QtCore.Qt.ControlModifier,
+                                  QtCore.Qt.NoScrollPhase, False)
+        QtWidgets.QApplication.sendEvent(self.widget, wheel)
+        settle(0.05)
+        self.assertAlmostEqual(tool.radius, r0 * 1.1, delta=r0 * 1e-6)
+        self.widget.setFocus()
+        QtWidgets.QApplication.postEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
+        settle(0.3)
+        self.assertIsNone(self.tool_module.active_tool(), "Esc did not end the paint tool")
+
+    def test_4_bad_selection_gives_one_message_and_no_crash(self):
+        group = self.doc.addObject("App::DocumentObjectGroup", "NotAPart")
+        before = len(self.doc.Objects)
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(group)
+        seen = report_text().count("Shotpaint:")
+        Gui.runCommand("Shotpaint_MakePaintedPart")
+        settle(0.3)
+        self.assertEqual(len(self.doc.Objects), before, "a painted part was made from a group")
+        new = report_text().split("\n")
+        messages = [l for l in new if "NotAPart" in l and "Shotpaint:" in l]
+        self.assertEqual(len(messages), 1, f"expected one message, got {messages}")
+        self.assertIn("neither a mesh nor a solid", messages[0])
+        self.assertGreaterEqual(report_text().count("Shotpaint:"), seen + 1)
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(self.part)
+
+    def test_5_panels_open_and_the_palette_grows(self):
+        from shotpaint_freecad import palette
+        Gui.Selection.clearSelection()
+        Gui.Selection.addSelection(self.part)
+        for command in ("Shotpaint_Boundaries", "Shotpaint_Split", "Shotpaint_Export", "Shotpaint_Paint"):
+            Gui.runCommand(command)
+            settle(0.1)
+            self.assertIsNotNone(Gui.Control.activeDialog(), f"{command} opened no panel")
+        panel = self.tool_module.active_tool()
+        self.assertIsNotNone(panel)
+        count = len(palette.materials_of(self.part))
+        from shotpaint_freecad import gui_panels
+        paint_panel = gui_panels.PaintPanel(self.part)
+        paint_panel._add()
+        self.assertEqual(len(palette.materials_of(self.part)), count + 1)
+        self.assertEqual(paint_panel.palette.count(), count + 1)
+        Gui.Control.closeDialog()
+        self.tool_module.stop_active_tool()
+        settle(0.1)
+        self.assertIsNone(self.tool_module.active_tool())
+        # The boundaries panel traces a painted dab into wires.
+        painting = self.document.painting_of(self.part)
+        centre = painting.base_points[painting.base_triangles[20000]].mean(axis=0)
+        self.document.paint(self.part, [centre], painting.diagonal * 0.03, 1)
+        boundaries = gui_panels.BoundariesPanel(self.part)
+        boundaries._guarded("Trace boundaries", boundaries._trace)
+        self.assertRegex(boundaries.status.text(), r"^[1-9]\d* boundary wires made")
+        self.document.undo(self.part)
+
+    def test_6_reopened_document_shows_its_painting(self):
+        painting = self.document.painting_of(self.part)
+        centre = painting.base_points[painting.base_triangles[1000]].mean(axis=0)
+        self.document.paint(self.part, [centre], painting.diagonal * 0.03, 2)
+        areas = np.asarray(painting.material_areas())
+        self.assertGreater(areas[2], 0.0)
+        path = os.path.join(tempfile.mkdtemp(), "painted_bunny.FCStd")
+        self.doc.saveAs(path)
+        FreeCAD.closeDocument(self.doc.Name)
+        settle(0.2)
+        doc = FreeCAD.openDocument(path)
+        settle(0.5)
+        try:
+            part = [o for o in doc.Objects if self.document.is_painted_part(o)][0]
+            overlay = part.ViewObject.Proxy.overlay
+            xyz = overlay.coin_face_corners()
+            face_area = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
+            shown = np.bincount(overlay.face_materials(), weights=face_area, minlength=16)
+            self.assertTrue(np.allclose(shown[:15], areas[:15], rtol=1e-4, atol=1e-12),
+                            "the reopened part does not show its painting")
+        finally:
+            FreeCAD.closeDocument(doc.Name)
