@@ -21,7 +21,7 @@ import FreeCAD
 import FreeCADGui as Gui
 from PySide2 import QtCore, QtGui, QtWidgets
 
-MESH_DIR = os.environ.get("SHOTPAINT_MESH_DIR", "/work/shared/data/meshes")
+MESH_DIR = os.environ.get("SHOTPAINT_MESH_DIR", "")  # run_gui_tests.sh sets it
 SHOTS = os.environ.get("SHOTPAINT_SCREENSHOTS") or tempfile.mkdtemp(prefix="shotpaint_shots_")
 STROKE_SAMPLES = 40
 
@@ -53,8 +53,11 @@ class TestShotpaintGui(unittest.TestCase):
         Gui.activateWorkbench("ShotpaintWorkbench")
         cls.doc = FreeCAD.newDocument("ShotpaintGui")
         import Mesh
+        bunny = os.path.join(MESH_DIR, "stanford-bunny.obj")
+        if not os.path.isfile(bunny):
+            raise RuntimeError(f"no test mesh at {bunny!r}: set SHOTPAINT_MESH_DIR")
         mesh = cls.doc.addObject("Mesh::Feature", "Bunny")
-        mesh.Mesh = Mesh.Mesh(os.path.join(MESH_DIR, "stanford-bunny.obj"))
+        mesh.Mesh = Mesh.Mesh(bunny)
         cls.doc.recompute()
         Gui.Selection.clearSelection()
         Gui.Selection.addSelection(mesh)
