@@ -23,7 +23,8 @@ class ShotpaintWorkbench(Workbench):  # noqa: F821 (Workbench is FreeCAD's, in s
             return
         names = gui_commands.register()
         part_tools = ["Shotpaint_MakePaintedPart", "Shotpaint_Import"]
-        paint_tools = ["Shotpaint_Paint", "Shotpaint_Eraser", "Shotpaint_Undo", "Shotpaint_Redo"]
+        paint_tools = ["Shotpaint_Paint", "Shotpaint_Eraser", "Shotpaint_Stylus", "Shotpaint_Undo",
+                       "Shotpaint_Redo"]
         result_tools = ["Shotpaint_Boundaries", "Shotpaint_Split", "Shotpaint_Export"]
         assert set(part_tools + paint_tools + result_tools) == set(names)
         self.appendToolbar("Shotpaint", part_tools + paint_tools + result_tools)

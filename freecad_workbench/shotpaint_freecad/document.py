@@ -411,3 +411,32 @@ class _SaveObserver:
 
 _save_observer = _SaveObserver()
 App.addDocumentObserver(_save_observer)
+
+
+# -- painting with a stylus ------------------------------------------------------
+def start_haptics(obj, device="sim", **options):
+    """A shotpaint.HapticSession on obj's painting (not started), painting with
+    the part's radius and active material unless options say otherwise."""
+    painting = painting_of(obj)
+    options.setdefault("radius", float(getattr(obj.Radius, "Value", obj.Radius)))
+    options.setdefault("material", max(1, int(obj.ActiveMaterial)))
+    return shotpaint.HapticSession(painting, device=device, **options)
+
+
+def haptic_step(obj, session):
+    """Paint what the session's stylus touched since the last call (call it
+    about 30 times a second); returns the samples painted."""
+    painted = session.paint_step()
+    if painted:
+        obj.Proxy.codes_dirty = True
+        _notify(obj, "sample")
+    return painted
+
+
+def stop_haptics(obj, session):
+    """Stop the session's loops; returns its report."""
+    report = session.stop()
+    if report.get("samples_painted"):
+        _changed(obj)
+    _notify(obj, "stroke")
+    return report

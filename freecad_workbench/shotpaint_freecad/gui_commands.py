@@ -137,6 +137,16 @@ class EraserTool(_Command):
         start_paint_tool(current_part(), eraser=True)
 
 
+class StylusTool(_Command):
+    icon, menu = "Shotpaint_Paint.svg", "Paint with a &stylus"
+    tip = ("Paint with a haptic stylus (the simulated one, led by the mouse, when no device "
+           "is plugged in): the surface pushes back, and paint goes where the stylus touches")
+
+    def run(self):
+        from . import gui_preferences, gui_stylus
+        gui_stylus.start_stylus(current_part(), device=gui_preferences.haptic_device())
+
+
 class UndoStroke(_Command):
     icon, menu = "Shotpaint_Undo.svg", "&Undo stroke"
     tip = "Take back the last stroke on the painted part"
@@ -201,6 +211,7 @@ COMMANDS = {
     "Shotpaint_Import": ImportPart,
     "Shotpaint_Paint": PaintTool,
     "Shotpaint_Eraser": EraserTool,
+    "Shotpaint_Stylus": StylusTool,
     "Shotpaint_Undo": UndoStroke,
     "Shotpaint_Redo": RedoStroke,
     "Shotpaint_Boundaries": BoundariesPanel,

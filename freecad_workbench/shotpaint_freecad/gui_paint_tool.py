@@ -8,9 +8,8 @@ filter on the view's GL widget (Coin gets no wheel event of its own in 0.20,
 and a release whose press we took must not reach FreeCAD's selection). Esc ends
 the tool.
 
-Haptic hook: a device loop (shotpaint's simulated or a real stylus) can drive
-the same stroke code through PaintTool.device_sample(point, in_contact);
-nothing calls it yet.
+A stylus paints through gui_stylus.StylusTool, which keeps this tool's
+picking and cursor and lets a haptic session do the painting.
 """
 
 import time
@@ -31,6 +30,12 @@ _active = None
 
 def active_tool():
     return _active
+
+
+def set_active_tool(tool):
+    """Make `tool` (started) the one Esc and stop_active_tool() end."""
+    global _active
+    _active = tool
 
 
 def stop_active_tool():

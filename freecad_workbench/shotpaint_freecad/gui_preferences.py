@@ -40,6 +40,15 @@ def corner_threshold_deg():
     return value("CornerThreshold")
 
 
+HAPTIC_DEVICES = ("sim", "falcon", "spacemouse", "openhaptics")
+
+
+def haptic_device():
+    """The stylus the stylus command opens: sim (default), falcon, spacemouse, openhaptics."""
+    name = _params().GetString("HapticDevice", "sim")
+    return name if name in HAPTIC_DEVICES else "sim"
+
+
 class ShotpaintPreferencePage:
     """A Python preference page: FreeCAD calls loadSettings/saveSettings."""
 
@@ -56,15 +65,20 @@ class ShotpaintPreferencePage:
             box.setValue(default)
             layout.addRow(label, box)
             self.boxes[name] = box
+        self.device = QtWidgets.QComboBox(self.form)
+        self.device.addItems(list(HAPTIC_DEVICES))
+        layout.addRow("Haptic device (falls back to sim when absent)", self.device)
 
     def loadSettings(self):
         for name, box in self.boxes.items():
             box.setValue(value(name))
+        self.device.setCurrentText(haptic_device())
 
     def saveSettings(self):
         params = _params()
         for name, box in self.boxes.items():
             params.SetFloat(name, float(box.value()))
+        params.SetString("HapticDevice", self.device.currentText())
 
 
 def register():

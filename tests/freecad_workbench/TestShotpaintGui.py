@@ -314,6 +314,52 @@ class TestShotpaintGui(unittest.TestCase):
         self.assertRegex(boundaries.status.text(), r"^[1-9]\d* boundary wires made")
         self.document.undo(self.part)
 
+    def test_5s_the_simulated_stylus_led_by_the_mouse_pushes_back_and_paints(self):
+        from shotpaint_freecad import gui_stylus
+        self.assertIn("Shotpaint_Stylus", Gui.listCommands())
+        painting = self.document.painting_of(self.part)
+        before = np.asarray(painting.material_areas())[1:].sum()
+        strokes = painting.undo_count
+        Gui.Selection.clearSelection()
+        # A watchdog above this VM's host stalls, so the test does not depend on them.
+        tool = gui_stylus.start_stylus(self.part, device="sim", watchdog_ms=100.0)
+        self.assertIs(self.tool_module.active_tool(), tool)
+        settle(0.3)
+        w, h = self.widget.width(), self.widget.height()
+        xs = np.linspace(0.44 * w, 0.56 * w, 24)
+        y = 0.55 * h
+        left = QtCore.Qt.LeftButton
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, xs[0], y, left))
+        settle(0.3)  # the hand reaches the surface
+        forces, normals = [], []
+        for x in xs:
+            QtWidgets.QApplication.sendEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseMove, x, y, left))
+            settle(0.05)
+            state = tool.session.state()
+            if state["contact"]:
+                forces.append(state["force"])
+                normals.append(state["normal"])
+        QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, xs[-1], y, QtCore.Qt.NoButton))
+        settle(0.4)  # the hand lifts off
+        self.tool_module.stop_active_tool()
+        report = tool.report
+        self.assertIsNotNone(report)
+        self.assertFalse(report["faulted"], report["stop_reason"])
+        self.assertGreater(report["ticks"], 500)
+        self.assertGreater(report["samples_painted"], 5)
+        self.assertGreater(np.asarray(painting.material_areas())[1:].sum(), before)
+        self.assertGreater(painting.undo_count, strokes)  # the stylus's strokes can be undone
+        # The surface pushes the stylus back towards the viewer: the contact
+        # normals face the camera, and so does the force on the whole (friction
+        # adds a push along the surface against the drag).
+        self.assertGreater(len(forces), 5, "the stylus never touched the bunny")
+        into = np.array(tuple(self.view.getViewDirection()), dtype=float)
+        into /= np.linalg.norm(into)
+        self.assertTrue(all(np.dot(n, into) < 0 for n in normals))
+        self.assertLess(np.dot(np.mean(forces, axis=0), into), 0.0)
+        settle(0.3)  # the report view shows new lines on its next event round
+        self.assertIn("stylus stopped", report_text())
+
     def test_6_reopened_document_shows_its_painting(self):
         painting = self.document.painting_of(self.part)
         centre = painting.base_points[painting.base_triangles[1000]].mean(axis=0)
