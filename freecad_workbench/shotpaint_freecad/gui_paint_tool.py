@@ -294,9 +294,7 @@ class PaintTool:
                 if point is None:
                     return  # not on the part: let the view navigate
                 event_cb.setHandled()
-                self.dragging = True
-                document.begin_stroke(self.obj)
-                self._paint_at(point)
+                self._press(point)
             elif self.dragging:
                 event_cb.setHandled()
                 self._end_stroke()
@@ -313,6 +311,12 @@ class PaintTool:
             QtCore.QTimer.singleShot(0, _close_from_escape)
 
     # -- painting -----------------------------------------------------------
+    def _press(self, point):
+        """The button went down on the part at `point`: a stroke starts."""
+        self.dragging = True
+        document.begin_stroke(self.obj)
+        self._paint_at(point)
+
     def _paint_at(self, point):
         document.add_sample(self.obj, point, self.radius, self.material)
         self.samples.append(point)

@@ -67,21 +67,9 @@ class StylusTool(gui_paint_tool.PaintTool):
         super().stop()
 
     # The mouse leads the simulated hand instead of painting itself.
-    def _on_button(self, event_cb):
-        from pivy import coin
-        event = event_cb.getEvent()
-        if event.getButton() != coin.SoMouseButtonEvent.BUTTON1:
-            return
-        if event.getState() == coin.SoButtonEvent.DOWN:
-            point = self._pick(event_cb)
-            if point is None:
-                return
-            event_cb.setHandled()
-            self.dragging = self.pressing = True
-            self.target = np.asarray(point, dtype=float)
-        elif self.pressing:
-            event_cb.setHandled()
-            self.dragging = self.pressing = False
+    def _press(self, point):
+        self.dragging = self.pressing = True
+        self.target = np.asarray(point, dtype=float)
 
     def _paint_at(self, point):
         self.target = np.asarray(point, dtype=float)
