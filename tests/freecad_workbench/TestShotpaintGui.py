@@ -39,6 +39,11 @@ def mouse(widget, kind, x, y, buttons):
                              QtCore.Qt.NoModifier)
 
 
+def shotpaint_solids(path):
+    import shotpaint
+    return shotpaint.CadPart.read(path).solid_count
+
+
 def report_text():
     texts = [w.toPlainText() for w in Gui.getMainWindow().findChildren(QtWidgets.QTextEdit)]
     return "\n".join(texts)
@@ -359,6 +364,50 @@ class TestShotpaintGui(unittest.TestCase):
         self.assertLess(np.dot(np.mean(forces, axis=0), into), 0.0)
         settle(0.3)  # the report view shows new lines on its next event round
         self.assertIn("stylus stopped", report_text())
+
+    def test_5t_split_panel_splits_and_cancels_and_export_panel_writes(self):
+        import Part
+        from shotpaint_freecad import gui_panels
+        box = self.doc.addObject("Part::Feature", "Box")
+        box.Shape = Part.makeBox(80, 40, 20)
+        self.doc.recompute()
+        part = self.document.create_painted_part(self.doc, box)
+        self.document.paint(part, [[34.0 + 3.0 * k, 20.0, 20.0] for k in range(5)], 6.0, 1)
+        panel = gui_panels.SplitPanel(part)
+        panel.thickness.setValue(2.0)
+        # Cancel: the progress dialog says cancelled at the first step.
+        real = QtWidgets.QProgressDialog.wasCanceled
+        QtWidgets.QProgressDialog.wasCanceled = lambda dialog: True
+        try:
+            panel._guarded("Split", panel._run)
+        finally:
+            QtWidgets.QProgressDialog.wasCanceled = real
+        settle(0.1)
+        self.assertEqual(panel.status.text(), "Split cancelled.")
+        self.assertEqual(part.SplitReport, "")
+        # Run to the end: two valid bodies, the report shown.
+        panel._guarded("Split", panel._run)
+        settle(0.1)
+        self.assertEqual(panel.status.text(), "2 bodies made.")
+        self.assertIn("valid", panel.report.toPlainText())
+        bodies = part.BodyGroup.Group
+        self.assertEqual(len(bodies), 2)
+        self.assertTrue(all(b.Shape.isValid() for b in bodies))
+        self.assertAlmostEqual(sum(b.Shape.Volume for b in bodies), 80 * 40 * 20, delta=80 * 40 * 20 * 1e-4)
+        # Export through the panel, its file dialog answered with a path.
+        folder = tempfile.mkdtemp()
+        export = gui_panels.ExportPanel(part)
+        real_dialog = QtWidgets.QFileDialog.getSaveFileName
+        for name in ("bodies.step", "bodies.3mf"):
+            path = os.path.join(folder, name)
+            QtWidgets.QFileDialog.getSaveFileName = staticmethod(lambda *a, **k: (path, ""))
+            try:
+                export._guarded("Export", lambda: export._export(""))
+            finally:
+                QtWidgets.QFileDialog.getSaveFileName = real_dialog
+            self.assertTrue(os.path.getsize(path) > 0, name)
+            self.assertIn(name, export.status.text())
+        self.assertEqual(shotpaint_solids(os.path.join(folder, "bodies.step")), 2)
 
     def test_6_reopened_document_shows_its_painting(self):
         painting = self.document.painting_of(self.part)
