@@ -59,15 +59,40 @@ def gl_widget(view=None):
 
 
 class _ViewFilter(QtCore.QObject):
-    """Qt-side input the Coin callbacks do not get reliably: Ctrl+wheel, and the
-    button release ending a stroke (the navigation style may keep it)."""
+    """Qt-side input the Coin callbacks do not get reliably: Ctrl+wheel, the
+    button release ending a stroke (the navigation style may keep it), and
+    Ctrl+Z / Ctrl+Shift+Z / Ctrl+Y, which undo and redo strokes while the tool
+    is on (FreeCAD's own undo would otherwise take them, and it knows nothing
+    of the painting)."""
 
     def __init__(self, tool):
         super().__init__()
         self.tool = tool
 
+    @staticmethod
+    def _history_key(event):
+        """"undo", "redo" or None for a key event."""
+        mods = event.modifiers() & (QtCore.Qt.ControlModifier | QtCore.Qt.ShiftModifier)
+        if event.key() == QtCore.Qt.Key_Z and mods == QtCore.Qt.ControlModifier:
+            return "undo"
+        if (event.key() == QtCore.Qt.Key_Z and mods == (QtCore.Qt.ControlModifier | QtCore.Qt.ShiftModifier)) \
+                or (event.key() == QtCore.Qt.Key_Y and mods == QtCore.Qt.ControlModifier):
+            return "redo"
+        return None
+
     def eventFilter(self, watched, event):
         kind = event.type()
+        if kind in (QtCore.QEvent.ShortcutOverride, QtCore.QEvent.KeyPress) and \
+                self._history_key(event) is not None and not self.tool.dragging:
+            if kind == QtCore.QEvent.ShortcutOverride:
+                event.accept()  # the key comes to us as a key press, not to FreeCAD's undo
+                return True
+            try:
+                step = document.undo if self._history_key(event) == "undo" else document.redo
+                step(self.tool.obj)
+            except Exception as exc:
+                self.tool._fail(exc)
+            return True
         if kind == QtCore.QEvent.Wheel and event.modifiers() & QtCore.Qt.ControlModifier:
             notches = event.angleDelta().y() / 120.0
             self.tool.set_radius(self.tool.radius * WHEEL_STEP ** notches)

@@ -268,6 +268,24 @@ class TestShotpaintGui(unittest.TestCase):
         QtWidgets.QApplication.sendEvent(self.widget, wheel)
         settle(0.05)
         self.assertAlmostEqual(tool.radius, r0 * 1.1, delta=r0 * 1e-6)
+        # Ctrl+Z and Ctrl+Shift+Z undo and redo strokes while the tool is on:
+        # the shortcut-override event is taken (so FreeCAD's own undo does not
+        # fire) and the key press that follows does it.
+        painting = self.document.painting_of(self.part)
+        centre = painting.base_points[painting.base_triangles[30000]].mean(axis=0)
+        self.document.paint(self.part, [centre], painting.diagonal * 0.03, 1)
+        painted = np.asarray(painting.material_areas())[1]
+        self.assertGreater(painted, 0.0)
+        for mods, expected in ((QtCore.Qt.ControlModifier, 0.0),
+                               (QtCore.Qt.ControlModifier | QtCore.Qt.ShiftModifier, painted)):
+            override = QtGui.QKeyEvent(QtCore.QEvent.ShortcutOverride, QtCore.Qt.Key_Z, mods)
+            override.ignore()
+            QtWidgets.QApplication.sendEvent(self.widget, override)
+            self.assertTrue(override.isAccepted(), "the tool let FreeCAD take the undo shortcut")
+            QtWidgets.QApplication.sendEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Z, mods))
+            settle(0.05)
+            self.assertEqual(np.asarray(painting.material_areas())[1], expected)
+        self.document.undo(self.part)
         self.widget.setFocus()
         QtWidgets.QApplication.postEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
         settle(0.3)
