@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "shotpaint/geometry/median_split_tree.h"
 #include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
@@ -53,26 +54,18 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const BvhOptions& options) : 
     centroids[t] = (mesh.positions[tri[0]] + mesh.positions[tri[1]] + mesh.positions[tri[2]]) / 3.0;
   }
   nodes_.reserve(2 * (n / kLeafSize + 1));
-  if (n > 0) build(0, n, centroids);
-  if (options.oriented_bounds && n > 0) {
-    oriented_.resize(nodes_.size());
-    // Every subtree holds a contiguous range of order_; walk the tree with
-    // each node's range to bound it.
-    struct Range {
-      std::uint32_t node, begin, end;
-    };
-    std::vector<Range> stack{{0, 0, n}};
-    while (!stack.empty()) {
-      const Range r = stack.back();
-      stack.pop_back();
-      bound_oriented(r.node, r.begin, r.end);
-      const Node& node = nodes_[r.node];
-      if (node.count > 0) continue;
-      const std::uint32_t mid = r.begin + (r.end - r.begin) / 2;  // as build() split it
-      stack.push_back({r.node + 1, r.begin, mid});
-      stack.push_back({node.first, mid, r.end});
-    }
-  }
+  if (n == 0) return;
+  const bool oriented = options.oriented_bounds;
+  build_median_split(
+      nodes_, order_, 0, n, kLeafSize, [&](std::uint32_t t) -> const Vec3& { return centroids[t]; },
+      [&](Box3& box, std::uint32_t t) {
+        for (std::uint32_t v : mesh.triangles[t]) box.extend(mesh.positions[v]);
+      },
+      [&](std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
+        if (!oriented) return;
+        if (oriented_.size() <= index) oriented_.resize(index + 1);
+        bound_oriented(index, begin, end);
+      });
 }
 
 void TriangleBvh::bound_oriented(std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
@@ -130,38 +123,6 @@ double TriangleBvh::node_distance_squared(std::uint32_t index, const Vec3& p,
   // The float axes are orthonormal to about 1e-7, which can stretch
   // distances measured along them by as much; the margin covers that.
   return std::max(aligned, turned * (1.0 - 1e-6));
-}
-
-std::uint32_t TriangleBvh::build(std::uint32_t begin, std::uint32_t end,
-                                 std::vector<Vec3>& centroids) {
-  const auto index = static_cast<std::uint32_t>(nodes_.size());
-  nodes_.push_back(Node{});
-  Box3 box, centre_box;
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const Tri& tri = mesh_.triangles[order_[i]];
-    for (std::uint32_t v : tri) box.extend(mesh_.positions[v]);
-    centre_box.extend(centroids[order_[i]]);
-  }
-  nodes_[index].box = box;
-  if (end - begin <= kLeafSize) {
-    nodes_[index].first = begin;
-    nodes_[index].count = end - begin;
-    return index;
-  }
-  int axis = 0;
-  const Vec3 extent = centre_box.max - centre_box.min;
-  if (extent.y() > extent[axis]) axis = 1;
-  if (extent.z() > extent[axis]) axis = 2;
-  const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) {
-                     return centroids[a][axis] < centroids[b][axis];
-                   });
-  build(begin, mid, centroids);
-  const std::uint32_t right = build(mid, end, centroids);
-  nodes_[index].first = right;
-  nodes_[index].count = 0;
-  return index;
 }
 
 SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance,

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/median_split_tree.h"
 
 namespace shotpaint::haptics {
 namespace {
@@ -133,7 +134,13 @@ ShadedNormals::ShadedNormals(const TriangleMesh& mesh, const ShadingOptions& opt
   }
   const auto n = static_cast<std::uint32_t>(order_.size());
   nodes_.reserve(2 * (n / kLeafSize + 1));
-  if (n > 0) build(0, n);
+  if (n > 0) {
+    build_median_split(
+        nodes_, order_, 0, n, kLeafSize,
+        [&](std::uint32_t v) -> const Vec3& { return mesh_.positions[v]; },
+        [&](Box3& box, std::uint32_t v) { box.extend(mesh_.positions[v]); },
+        [&](std::uint32_t index, std::uint32_t begin, std::uint32_t end) { add_moments(index, begin, end); });
+  }
 }
 
 void ShadedNormals::build_corner_normals() {
@@ -184,31 +191,9 @@ void ShadedNormals::build_corner_normals() {
   }
 }
 
-std::uint32_t ShadedNormals::build(std::uint32_t begin, std::uint32_t end) {
-  const auto index = static_cast<std::uint32_t>(nodes_.size());
-  nodes_.push_back(Node{});
-  Box3 box;
-  for (std::uint32_t i = begin; i < end; ++i) box.extend(mesh_.positions[order_[i]]);
-  nodes_[index].box = box;
-  if (end - begin <= kLeafSize) {
-    nodes_[index].first = begin;
-    nodes_[index].count = end - begin;
-    return index;
-  }
-  int axis = 0;
-  const Vec3 extent = box.max - box.min;
-  if (extent.y() > extent[axis]) axis = 1;
-  if (extent.z() > extent[axis]) axis = 2;
-  const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) {
-                     return mesh_.positions[a][axis] < mesh_.positions[b][axis];
-                   });
-  build(begin, mid);
-  const std::uint32_t right = build(mid, end);
-  nodes_[index].first = right;
-  nodes_[index].count = 0;
-  if (end - begin >= kMomentsFrom) {
+void ShadedNormals::add_moments(std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
+  const Box3& box = nodes_[index].box;
+  if (nodes_[index].count == 0 && end - begin >= kMomentsFrom) {
     Moments m;
     m.origin = 0.5 * (box.min + box.max);
     for (std::uint32_t i = begin; i < end; ++i) {
@@ -227,7 +212,6 @@ std::uint32_t ShadedNormals::build(std::uint32_t begin, std::uint32_t end) {
     nodes_[index].moments = static_cast<std::uint32_t>(moments_.size());
     moments_.push_back(m);
   }
-  return index;
 }
 
 // Sum over the subtree of (smooth) q_v^2 / r^4 n_v, q_v = r^2 - |x_v - c|^2,

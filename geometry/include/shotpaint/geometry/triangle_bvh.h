@@ -32,7 +32,7 @@ struct BvhOptions {
   // point a tool radius off the surface then opens the few nodes near the
   // contact, where axis-aligned boxes alone open every node that pokes into
   // the query ball (a number growing with the triangle density). Costs 64
-  // bytes per node and a second pass at build; the haptic renderer uses it.
+  // bytes per node and a pass over each node's triangles at build; the haptic renderer uses it.
   bool oriented_bounds = false;
 };
 
@@ -80,7 +80,6 @@ class TriangleBvh {
   template <class NodeTest, class TriangleTest>
   void collect(const NodeTest& keep_node, const TriangleTest& keep_triangle,
                std::vector<std::uint32_t>& out) const;
-  std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<Vec3>& centroids);
   const TriangleMesh& mesh_;
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> order_;

@@ -118,7 +118,8 @@ class ShadedNormals {
     Vec3 s4 = Vec3::Zero();                  // sum n |y|^4
   };
   void build_corner_normals();
-  std::uint32_t build(std::uint32_t begin, std::uint32_t end);
+  // Inner nodes of kMomentsFrom vertices or more get their subtree's moments.
+  void add_moments(std::uint32_t index, std::uint32_t begin, std::uint32_t end);
   Vec3 weighted_sum(const Moments& m, const Vec3& centre, double r2, bool smooth) const;
 
   const TriangleMesh& mesh_;
