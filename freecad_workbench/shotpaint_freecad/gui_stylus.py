@@ -32,7 +32,6 @@ class StylusTool(gui_paint_tool.PaintTool):
             FreeCAD.Console.PrintWarning(f"Shotpaint: {device}: {exc}; using the simulated device\n")
             self.session = document.start_haptics(obj, device="sim", **session_options)
         self.simulated = self.session.device_name == "simulated"
-        self.picker_points = document.painting_of(obj).base_points
         self.target = None
         self.pressing = False
         self.report = None
@@ -45,7 +44,7 @@ class StylusTool(gui_paint_tool.PaintTool):
             # The simulated hand starts at the workspace's centre, which is
             # inside the part, where the surface is not solid yet: it first
             # waits in front of the part, towards the viewer.
-            points = np.asarray(self.picker_points)
+            points = self.picker.points  # the base mesh, as the paint tool's picker holds it
             centre = 0.5 * (points.min(axis=0) + points.max(axis=0))
             self.session.move_to(centre - self.painting_diagonal * self._into(), paint=False)
         self.session.start()
