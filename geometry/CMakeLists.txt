@@ -5,6 +5,7 @@ add_library(shotpaint_geometry
   src/boundary_curves.cpp
   src/boundary_trace.cpp
   src/boundary_trim.cpp
+  src/trim_resolution.cpp
   src/catmull_rom.cpp
   src/corner_filter.cpp
   src/curve_repaint.cpp

@@ -12,6 +12,7 @@ pybind11_add_module(_shotpaint MODULE NO_EXTRAS  # no LTO: lean builds on two co
   src/meshes.cpp
   src/painting.cpp
   src/boundaries.cpp
+  src/trim.cpp
   src/materials.cpp
   src/split_reports.cpp
   src/cad.cpp

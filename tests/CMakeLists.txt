@@ -5,6 +5,7 @@ add_executable(geometry_tests
   geometry/boundary_curves_test.cpp
   geometry/boundary_trace_test.cpp
   geometry/boundary_trim_test.cpp
+  geometry/trim_resolution_test.cpp
   geometry/catmull_rom_test.cpp
   geometry/colored_obj_test.cpp
   geometry/corner_filter_test.cpp

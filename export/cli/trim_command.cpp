@@ -20,6 +20,7 @@
 #include "shotpaint/geometry/boundary_trim.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/painted_3mf.h"
+#include "shotpaint/geometry/trim_resolution.h"
 
 namespace shotpaint::cli {
 namespace {
@@ -191,53 +192,6 @@ void check_output(const std::string& output) {
   if (fs::is_directory(target, ec)) throw IoError(output + ": is a folder");
 }
 
-struct RegionBoundary {
-  std::vector<bool> present = std::vector<bool>(kMaxMaterials, false);  // per material
-  // Per leaf of the region that meets another material: its longest edge.
-  std::vector<double> leaf_sizes;
-};
-
-RegionBoundary region_boundary(const SubdivisionForest& forest, Material region) {
-  RegionBoundary out;
-  for (NodeId root = 0; root < forest.base_triangle_count(); ++root) {
-    forest.for_each_leaf(root, [&](NodeId id) {
-      const ForestNode& n = forest.node(id);
-      out.present[n.material] = true;
-      if (n.material != region) return;
-      for (int j = 0; j < 3; ++j) {
-        if (n.neighbor[j] != kNone && forest.node(n.neighbor[j]).material != region) {
-          out.leaf_sizes.push_back(forest.longest_edge_length(id));
-          return;
-        }
-      }
-    });
-  }
-  return out;
-}
-
-std::string materials_listed(const std::vector<bool>& present) {
-  std::string out;
-  for (std::size_t m = 0; m < present.size(); ++m) {
-    if (present[m]) out += (out.empty() ? "" : ", ") + std::to_string(m);
-  }
-  return out;
-}
-
-// d' is a limit on the longest edge of a leaf, and painting refined the
-// leaves along the boundary until their longest edge was under the brush's d'
-// (or left whole base triangles where those were painted whole), so the
-// longest edges of the region's boundary leaves lie between d'/sqrt(2) and d'.
-// Their median recovers the painting's own resolution and ignores the few
-// leaves left smaller by conforming refinement or larger where the boundary
-// runs along coarse triangles: the trimmed stretch comes out as fine as the
-// rest of the boundary, and from/to may stray from it by the two leaves
-// (snap_factor) that the staircase itself strays from the brush's edge.
-double median(std::vector<double> values) {
-  auto middle = values.begin() + values.size() / 2;
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 void run_trim(const TrimArgs& a) {
   // Everything that can be checked without the part is checked first.
   TrimOptions options;
@@ -263,21 +217,17 @@ void run_trim(const TrimArgs& a) {
                             : line.region ? " (\"region\" in " + a.line + ")"
                                           : "";
 
-  const RegionBoundary boundary = region_boundary(part.mesh->forest(), request.region);
-  if (std::none_of(boundary.present.begin() + 1, boundary.present.end(),
-                   [](bool p) { return p; })) {
-    throw InvalidInputError(a.input + ": nothing is painted: no boundary to trim");
+  // The trimmed stretch comes out as fine as the rest of the boundary, and
+  // from/to may stray from it by the two leaves (snap_factor) that the
+  // staircase itself strays from the brush's edge. Without a boundary there
+  // is nothing to trim, whatever --edge-length says.
+  try {
+    const double resolution = trim_edge_length(part.mesh->forest(), request.region,
+                                               "material " + std::to_string(region) + where);
+    if (!a.edge_length_given) options.max_edge_length = resolution;
+  } catch (const InvalidInputError& e) {
+    throw InvalidInputError(a.input + ": " + e.what());
   }
-  if (!boundary.present[request.region]) {
-    throw InvalidInputError(a.input + ": material " + std::to_string(region) + where +
-                            " is nowhere on the part (it has materials " +
-                            materials_listed(boundary.present) + "): no boundary to trim");
-  }
-  if (boundary.leaf_sizes.empty()) {
-    throw InvalidInputError(a.input + ": material " + std::to_string(region) + where +
-                            " meets no other material: no boundary to trim");
-  }
-  if (!a.edge_length_given) options.max_edge_length = median(boundary.leaf_sizes);
 
   const auto areas_before = part.mesh->material_areas();
   const std::size_t leaves_before = part.mesh->forest().leaf_count();

@@ -103,9 +103,11 @@ def _add_properties(obj):
     obj.addProperty("App::PropertyString", "SplitReport", group, "The last split's checks (JSON)")
     obj.addProperty("App::PropertyLink", "BoundaryGroup", group, "The boundary wires")
     obj.addProperty("App::PropertyLink", "BodyGroup", group, "The split bodies")
+    obj.addProperty("App::PropertyLink", "RepaintGroup", group,
+                    "The painting repainted to its smooth boundaries, a mesh per material")
     for name in ("SourceFile", "SourceKind", "BaseMesh", "PaintData", "SplitReport"):
         obj.setEditorMode(name, 1)
-    for name in ("PaintRevision", "BoundaryGroup", "BodyGroup"):
+    for name in ("PaintRevision", "BoundaryGroup", "BodyGroup", "RepaintGroup"):
         obj.setEditorMode(name, 2)
 
 
@@ -385,6 +387,16 @@ def filter_corners(obj, threshold_degrees=135.0):
     result = painting_of(obj).filter_corners(threshold_degrees)
     _changed(obj)
     _notify(obj, "replace")
+    return result
+
+
+def trim(obj, start, end, line, region, edge_length=0.0):
+    """Moves the stretch of region's boundary between start and end onto the
+    drawn line (Painting.trim; one undo step). Returns the kernel's dict."""
+    result = painting_of(obj).trim(start, end, line, region, edge_length)
+    if result["changed"]:
+        _changed(obj)
+    _notify(obj, "stroke")
     return result
 
 

@@ -177,6 +177,9 @@ class ParallelRayPicker:
 class PaintTool:
     """One painting session on one painted part in the active 3D view."""
 
+    action = "painting"  # for messages
+    greeting = "drag on the part to paint, Ctrl+wheel changes the radius, Esc ends."
+
     def __init__(self, obj, eraser=False, on_radius=None):
         self.obj = obj
         self.eraser = eraser
@@ -217,8 +220,7 @@ class PaintTool:
             self._filter = _ViewFilter(self)
             widget.installEventFilter(self._filter)
             self._widget = widget
-        FreeCAD.Console.PrintMessage("Shotpaint: drag on the part to paint, Ctrl+wheel "
-                                     "changes the radius, Esc ends.\n")
+        FreeCAD.Console.PrintMessage(f"Shotpaint: {self.greeting}\n")
 
     def stop(self):
         if self.dragging:
@@ -350,20 +352,8 @@ class PaintTool:
         self.dragging = False
         document.end_stroke(self.obj)
 
-    def device_sample(self, point, in_contact):
-        """Haptic hook: feed one stylus sample (part coordinates). Contact starts
-        or continues a stroke; losing contact ends it. Not wired to a device yet."""
-        if in_contact and not self.dragging:
-            self.dragging = True
-            document.begin_stroke(self.obj)
-        if in_contact:
-            self._paint_at(point)
-        elif self.dragging:
-            self._end_stroke()
-        self._show_cursor(point)
-
     def _fail(self, exc):
-        FreeCAD.Console.PrintError(f"Shotpaint: painting failed: {exc}\n")
+        FreeCAD.Console.PrintError(f"Shotpaint: {self.action} failed: {exc}\n")
 
 
 def _close_from_escape():

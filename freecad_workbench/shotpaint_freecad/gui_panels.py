@@ -195,7 +195,79 @@ class BoundariesPanel(_Panel):
         self.layout.addWidget(self._button("Filter sharp corners", self._filter))
         self.layout.addWidget(self._button("Trace boundaries", self._trace,
                                            "Make one wire per boundary curve"))
+        self.layout.addWidget(self._button(
+            "Repaint to smooth curves", self._repaint,
+            "Make one mesh per material whose edges are the smooth curves, not the staircase"))
+
+        trim = QtWidgets.QGroupBox("Trim a region")
+        box = QtWidgets.QFormLayout(trim)
+        self.region = QtWidgets.QComboBox()
+        self.region.setToolTip("The painted region whose boundary the drawn line moves")
+        box.addRow("Region", self.region)
+        self.trim_button = QtWidgets.QPushButton("Draw the new course")
+        self.trim_button.setCheckable(True)
+        self.trim_button.setToolTip("Press on the region's boundary, drag the new course across "
+                                    "the part, release on the same boundary")
+        self.trim_button.toggled.connect(lambda on: self._guarded("Trim", lambda: self._trim(on)))
+        box.addRow(self.trim_button)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self._button("Undo", lambda: document.undo(self.obj)))
+        row.addWidget(self._button("Redo", lambda: document.redo(self.obj)))
+        box.addRow(row)
+        self.layout.addWidget(trim)
         self.layout.addWidget(self.status)
+        self.tool = None
+        self._fill_regions()
+
+    def closed(self):
+        self._stop_trim()
+
+    def _fill_regions(self):
+        self.region.clear()
+        for m in document.materials_of(self.obj):
+            if m["id"] == 0:
+                continue
+            swatch = QtGui.QPixmap(16, 16)
+            swatch.fill(QtGui.QColor(m["color"]))
+            self.region.addItem(QtGui.QIcon(swatch), f"{m['id']}: {m['name']}", m["id"])
+            if m["id"] == self.obj.ActiveMaterial:
+                self.region.setCurrentIndex(self.region.count() - 1)
+        self.region.currentIndexChanged.connect(self._region_changed)
+
+    def _region_id(self):
+        data = self.region.currentData()
+        return int(self.obj.ActiveMaterial if data is None else data)
+
+    def _region_changed(self, _index):
+        if self.tool is not None:
+            self.tool.region = self._region_id()
+
+    def _trim(self, on):
+        from . import gui_trim_tool
+        if not on:
+            self._stop_trim()
+            return
+        self.tool = gui_trim_tool.start_trim(self.obj, region=self._region_id(),
+                                             on_result=self._trimmed, on_error=self._trim_failed)
+        self.status.setText("Press on the region's boundary, drag the new course, release on "
+                            "the same boundary. Esc or the button ends.")
+
+    def _stop_trim(self):
+        if self.tool is not None:
+            tool, self.tool = self.tool, None
+            if gui_paint_tool.active_tool() is tool:
+                gui_paint_tool.stop_active_tool()
+        self.trim_button.blockSignals(True)
+        self.trim_button.setChecked(False)
+        self.trim_button.blockSignals(False)
+
+    def _trimmed(self, r):
+        self.status.setText(f"Trimmed: {r['trimmed']} leaves given material {r['other']}, "
+                            f"{r['extended']} given the region; {r['stretch_length']:.4g} of "
+                            "boundary replaced. Ctrl+Z undoes it.")
+
+    def _trim_failed(self, exc):
+        self.status.setText(f"Not trimmed: {exc}")
 
     def _filter(self):
         r = document.filter_corners(self.obj, self.threshold.value())
@@ -205,6 +277,11 @@ class BoundariesPanel(_Panel):
     def _trace(self):
         wires = results.boundary_wires(self.obj, spacing=self.spacing.value())
         self.status.setText(f"{len(wires)} boundary wires made.")
+
+    def _repaint(self):
+        meshes = results.repainted_meshes(self.obj, spacing=self.spacing.value())
+        self.status.setText(f"Repainted to the smooth curves: {len(meshes)} meshes, one per "
+                            "material, in the part's smooth paint group.")
 
 
 class _Cancelled(Exception):

@@ -24,6 +24,9 @@ FRAME_MS = 33  # the paint loop's period
 class StylusTool(gui_paint_tool.PaintTool):
     """The paint tool's picking and cursor, with a haptic session doing the painting."""
 
+    action = "stylus painting"
+    greeting = "the stylus paints where it touches the part; Esc ends."
+
     def __init__(self, obj, device="sim", on_radius=None, **session_options):
         super().__init__(obj, on_radius=on_radius)
         try:

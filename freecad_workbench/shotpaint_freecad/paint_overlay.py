@@ -13,8 +13,9 @@ PaintOverlay.rebuild (undo, redo, restore) packs everything again.
 import numpy as np
 from pivy import coin
 
-# Runs closer than this many slots are uploaded as one setValues call.
-UPLOAD_GAP_SLOTS = 8
+# Runs closer than this many slots are uploaded as one setValues call: a
+# call costs about as much as 30 slots' values.
+UPLOAD_GAP_SLOTS = 32
 # Base triangles per chunk (per SoIndexedFaceSet).
 CHUNK_BASES = 2048
 
@@ -101,27 +102,35 @@ class _Chunk:
         self.rgb, self.slot_material = grown(self.rgb, cap), grown(self.slot_material, cap)
 
     def upload(self, dirty, first_new):
-        """Send the dirty slots (and any new ones past first_new) to Coin."""
+        """Send the dirty slots to Coin: `dirty` holds one array of slot indices
+        per field (points, normals, colours); slots past first_new (new ones)
+        go up in every field."""
         fields = (self.f_point, self.f_normal, self.f_colour)
+        values = (self.xyz.reshape(-1, 9), self.nrm, self.rgb)
+        widths = (3, 1, 1)  # values per slot in each field
         for f in fields:
             f.enableNotify(False)
-        if self.used > first_new:
+        grown = self.used > first_new
+        if grown:
             self.f_point.setNum(self.used * 3)
             self.f_normal.setNum(self.used)
             self.f_colour.setNum(self.used)
-            dirty = np.unique(np.concatenate((dirty, np.arange(first_new, self.used))))
-        runs = _runs(dirty)
-        for first, count in runs:
-            a, b = first * 3, (first + count) * 3
-            self.f_point.setValues(a, b - a, self.xyz[a:b])
-            self.f_normal.setValues(first, count, self.nrm[first:first + count])
-            self.f_colour.setValues(first, count, self.rgb[first:first + count])
+            fresh = np.arange(first_new, self.used)
+            dirty = [np.union1d(d, fresh) for d in dirty]
+        calls = 0
+        # pivy copies a float64 array twice as fast as a float32 one (it reads
+        # the values one by one either way), so the runs go up as float64.
+        for f, v, width, slots in zip(fields, values, widths, dirty):
+            for first, count in _runs(slots):
+                block = v[first:first + count].reshape(-1, 3).astype(np.float64)
+                f.setValues(first * width, count * width, block)
+                calls += 1
         for f in fields:
             f.enableNotify(True)
             f.touch()
-        if self.used > first_new:
+        if grown:
             self._set_face_index(first_new, self.used)
-        return len(runs)
+        return calls
 
 
 class PaintOverlay:
@@ -248,9 +257,9 @@ class PaintOverlay:
             chunk = self.chunks[c]
             bases = changed[chunk_ids == c]
             first_new = chunk.used
-            # Collapse the old runs to a point of their base (zero area).
+            # The old runs collapse to a point of their base (zero area) below.
             old = _ranges(self.start[bases], self.cap[bases])
-            self._collapse(chunk, old, np.repeat(bases, self.cap[bases]))
+            old_owner = np.repeat(bases, self.cap[bases])
             grow = bases[counts[bases] > self.cap[bases]]
             if len(grow):  # roomier runs at the chunk's end
                 sizes = counts[grow] + counts[grow] // 2 + 1
@@ -261,11 +270,18 @@ class PaintOverlay:
                 self._collapse(chunk, _ranges(self.start[grow], sizes), np.repeat(grow, sizes))
             mine = np.isin(base_of, bases)
             slots = self.start[base_of[mine]] + within[mine]
+            # What the slots showed before, to send only the values that differ:
+            # inside a stroke most leaves keep their corners and change colour.
+            touched = np.union1d(old, slots)
+            before = (chunk.xyz.reshape(-1, 9)[touched], chunk.nrm[touched], chunk.rgb[touched])
+            self._collapse(chunk, old, old_owner)
             chunk.xyz.reshape(-1, 3, 3)[slots] = corners[mine]
             chunk.nrm[slots] = nrm[mine]
             chunk.slot_material[slots] = mats[mine]
             chunk.rgb[slots] = self.colours[mats[mine]]
-            runs += chunk.upload(np.unique(np.concatenate((old, slots))), first_new)
+            after = (chunk.xyz.reshape(-1, 9)[touched], chunk.nrm[touched], chunk.rgb[touched])
+            dirty = [touched[np.any(x != y, axis=1)] for x, y in zip(before, after)]
+            runs += chunk.upload(dirty, first_new)
         self.update_runs = runs
         self.update_count += 1
         return len(changed)

@@ -1,9 +1,10 @@
 """What a painted part gives the designer as FreeCAD objects: its boundary
-curves as wires, its split into one coloured, named body per shot, and those
-bodies exported as STEP, IGES, 3MF or STL.
+curves as wires, the painting repainted to those curves as one mesh per
+material, its split into one coloured, named body per shot, and those bodies
+exported as STEP, IGES, 3MF or STL.
 
-Results go into two groups per painted part (its BoundaryGroup and
-BodyGroup); running again replaces what the group held.
+Results go into three groups per painted part (its BoundaryGroup,
+RepaintGroup and BodyGroup); running again replaces what the group held.
 """
 
 import json
@@ -11,6 +12,7 @@ import os
 import shutil
 import tempfile
 
+import numpy as np
 import FreeCAD as App
 
 import shotpaint
@@ -27,6 +29,9 @@ class ResultError(shotpaint.InvalidInputError):
 def _group(obj, prop, title):
     """The painted part's group for one kind of result, emptied."""
     doc = obj.Document
+    if prop not in obj.PropertiesList:  # a document saved before the property existed
+        obj.addProperty("App::PropertyLink", prop, "Shotpaint", f"The {title}")
+        obj.setEditorMode(prop, 2)
     group = getattr(obj, prop)
     if group is None or group.Document is not doc:
         group = doc.addObject("App::DocumentObjectGroup", prop)
@@ -90,6 +95,34 @@ def boundary_wires(obj, spacing=0.0, crease_angle_deg=45.0, kind="bspline"):
     return made
 
 
+# ---- Repainting ----------------------------------------------------------------
+
+def repainted_meshes(obj, spacing=0.0, crease_angle_deg=45.0):
+    """The painting repainted to its smooth boundary curves: the leaves cut
+    along each curve, every piece in the material on its side, as one
+    coloured Mesh::Feature per material whose edges are the curves (not the
+    staircase of leaves). The painting itself is unchanged. Returns the new
+    objects, in the painted part's RepaintGroup."""
+    out = shotpaint.repaint(document.painting_of(obj), spacing=spacing,
+                            crease_angle_deg=crease_angle_deg)
+    group = _group(obj, "RepaintGroup", "smooth paint")
+    names = {m["id"]: m["name"] for m in palette.materials_of(obj)}
+    made = []
+    for material in np.unique(out["materials"]).tolist():
+        triangles = out["triangles"][out["materials"] == material]
+        used, local = np.unique(triangles, return_inverse=True)
+        feature = _mesh_feature(obj.Document, "SmoothPaint", out["points"][used],
+                                local.reshape(-1, 3))
+        feature.Label = f"{obj.Label} smooth {names.get(material, f'Paint {material}')}"
+        _mark_material(obj, feature, material)
+        group.addObject(feature)
+        made.append(feature)
+    obj.Document.recompute()
+    App.Console.PrintMessage(f"Shotpaint: {obj.Label} repainted to {out['curves']} smooth curves "
+                             f"({out['cut_triangles']} leaves cut) as {len(made)} meshes\n")
+    return made
+
+
 # ---- Split ----------------------------------------------------------------------
 
 def _settings(obj, mode, thickness, direction):
@@ -141,6 +174,30 @@ def split(obj, mode=None, thickness=None, direction=None, on_step=None):
     return made
 
 
+def _mesh_feature(doc, name, points, triangles):
+    import Mesh
+    feature = doc.addObject("Mesh::Feature", name)
+    vectors = [App.Vector(*p) for p in np.asarray(points).tolist()]
+    # Points must be Vectors: tuples crash FreeCAD 0.20.2's Mesh.Mesh.
+    feature.Mesh = Mesh.Mesh((vectors, [tuple(t) for t in np.asarray(triangles).tolist()]))
+    return feature
+
+
+def _mark_material(obj, feature, material_id, color=None):
+    """Tags a result with its material and shows it in the material's colour."""
+    color = color or palette.material(obj, int(material_id))["color"]
+    feature.addProperty("App::PropertyInteger", "ShotpaintMaterial", "Shotpaint", "Material id")
+    feature.addProperty("App::PropertyString", "ShotpaintColor", "Shotpaint", "Colour, #rrggbb")
+    feature.ShotpaintMaterial = int(material_id)
+    feature.ShotpaintColor = color
+    if App.GuiUp and feature.ViewObject is not None:
+        rgb = palette.color_tuple(color)
+        if hasattr(feature.ViewObject, "ShapeColor"):
+            feature.ViewObject.ShapeColor = rgb
+        elif hasattr(feature.ViewObject, "ShapeMaterial"):
+            feature.ViewObject.ShapeMaterial.DiffuseColor = rgb
+
+
 def _add_body(obj, body):
     doc = obj.Document
     if "brep" in body:
@@ -150,23 +207,9 @@ def _add_body(obj, body):
         shape.importBrepFromString(body["brep"])
         feature.Shape = shape
     else:
-        import Mesh
-        feature = doc.addObject("Mesh::Feature", "Body")
-        points = [App.Vector(*p) for p in body["points"].tolist()]
-        # Points must be Vectors: tuples crash FreeCAD 0.20.2's Mesh.Mesh.
-        feature.Mesh = Mesh.Mesh((points, [tuple(t) for t in body["triangles"].tolist()]))
+        feature = _mesh_feature(doc, "Body", body["points"], body["triangles"])
     feature.Label = f"{obj.Label} {body['name']}"
-    color = body.get("color") or palette.material(obj, int(body["material_id"]))["color"]
-    feature.addProperty("App::PropertyInteger", "ShotpaintMaterial", "Shotpaint", "Material id")
-    feature.addProperty("App::PropertyString", "ShotpaintColor", "Shotpaint", "Colour, #rrggbb")
-    feature.ShotpaintMaterial = int(body["material_id"])
-    feature.ShotpaintColor = color
-    if App.GuiUp and feature.ViewObject is not None:
-        rgb = palette.color_tuple(color)
-        if hasattr(feature.ViewObject, "ShapeColor"):
-            feature.ViewObject.ShapeColor = rgb
-        elif hasattr(feature.ViewObject, "ShapeMaterial"):
-            feature.ViewObject.ShapeMaterial.DiffuseColor = rgb
+    _mark_material(obj, feature, body["material_id"], body.get("color"))
     return feature
 
 

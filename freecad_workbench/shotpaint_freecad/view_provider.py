@@ -1,6 +1,7 @@
 """How a painted part looks in the 3D view: its leaves with one colour per
 face (paint_overlay.PaintOverlay, updated per sample with only what changed;
-rebuilt on undo, redo, restore and replace) and the sphere cursor."""
+rebuilt on undo, redo, restore and replace), the sphere cursor and the trim
+tool's drawn line."""
 
 import os
 
@@ -57,6 +58,42 @@ class SphereCursor:
         self.switch.whichChild = coin.SO_SWITCH_NONE
 
 
+class LineMarker:
+    """A polyline drawn on the surface (the trim tool's new course)."""
+
+    WIDTH = 4.0
+
+    def __init__(self):
+        self.switch = coin.SoSwitch()
+        sep = coin.SoSeparator()
+        style = coin.SoPickStyle()
+        style.style = coin.SoPickStyle.UNPICKABLE
+        draw = coin.SoDrawStyle()
+        draw.lineWidth = self.WIDTH
+        # The line lies on the surface it was drawn on: without the depth
+        # test the surface cannot hide half of it.
+        depth = coin.SoDepthBuffer()
+        depth.test = False
+        self.color = coin.SoBaseColor()
+        self.coords = coin.SoCoordinate3()
+        self.lines = coin.SoLineSet()
+        for node in (style, draw, depth, self.color, self.coords, self.lines):
+            sep.addChild(node)
+        self.switch.addChild(sep)
+        self.hide()
+
+    def show(self, points, rgb):
+        points = [tuple(float(c) for c in p) for p in points]
+        self.coords.point.setValues(0, len(points), points)
+        self.coords.point.setNum(len(points))
+        self.lines.numVertices.setValue(len(points))
+        self.color.rgb.setValue(*[float(c) for c in rgb])
+        self.switch.whichChild = coin.SO_SWITCH_ALL
+
+    def hide(self):
+        self.switch.whichChild = coin.SO_SWITCH_NONE
+
+
 class ViewProviderPaintedPart:
     """View provider of a Shotpaint::PaintedPart: the painted overlay and the cursor."""
 
@@ -74,9 +111,11 @@ class ViewProviderPaintedPart:
         self.Object = vobj.Object
         self.overlay = PaintOverlay()
         self.cursor = SphereCursor()
+        self.line = LineMarker()
         self.root = coin.SoSeparator()
         self.root.addChild(self.overlay.root)
         self.root.addChild(self.cursor.switch)
+        self.root.addChild(self.line.switch)
         vobj.addDisplayMode(self.root, "Painted")
         self._tracking = None
         self._warned_full = False

@@ -17,12 +17,12 @@ kernel's message: :class:`InvalidInputError` and :class:`ParseError` are also
 from ._shotpaint import DeviceError, Error, InvalidInputError, IoError, ParseError, TopologyError
 from .meshes import read_mesh
 from .painting import MATERIAL_COUNT, Painting
-from .boundaries import Boundary, boundaries
+from .boundaries import Boundary, boundaries, repaint
 from .cad import CadPart, CadSplit, MeshSplit, split_mesh
 from .haptics import HapticSession
 
 __all__ = [
     "DeviceError", "Error", "InvalidInputError", "IoError", "ParseError", "TopologyError",
-    "read_mesh", "Painting", "MATERIAL_COUNT", "Boundary", "boundaries",
+    "read_mesh", "Painting", "MATERIAL_COUNT", "Boundary", "boundaries", "repaint",
     "CadPart", "CadSplit", "MeshSplit", "split_mesh", "HapticSession",
 ]

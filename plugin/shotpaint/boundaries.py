@@ -29,6 +29,13 @@ class Boundary:
     edges_on_folds: int
 
 
+def _kernel_and_side(painting, painted_side):
+    if painted_side not in _SIDES:
+        raise _shotpaint.InvalidInputError(
+            f"painted_side must be one of {', '.join(_SIDES)}, got {painted_side!r}")
+    return painting.kernel if hasattr(painting, "kernel") else painting
+
+
 def boundaries(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0,
                painted_side="left"):
     """Trace the region boundaries of ``painting`` and smooth them.
@@ -40,10 +47,24 @@ def boundaries(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=4
     painting, "right" for erasing, "unknown" to follow the staircase).
     Returns a list of :class:`Boundary`.
     """
-    if painted_side not in _SIDES:
-        raise _shotpaint.InvalidInputError(
-            f"painted_side must be one of {', '.join(_SIDES)}, got {painted_side!r}")
-    kernel = painting.kernel if hasattr(painting, "kernel") else painting
+    kernel = _kernel_and_side(painting, painted_side)
     curves = _shotpaint.smooth_boundaries(kernel, float(spacing), float(auto_spacing_edges),
                                           float(crease_angle_deg), painted_side)
     return [Boundary(**c) for c in curves]
+
+
+def repaint(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0,
+            painted_side="left"):
+    """The painted mesh cut along its smooth boundaries (:func:`boundaries`,
+    same arguments), every piece in the material on its side: the regions
+    end exactly on the curves instead of on the staircase of leaf edges.
+    The painting itself is not changed.
+
+    Returns a dict: points (V, 3), triangles (T, 3), materials (T,),
+    base_of (T,) (the base triangle each piece lies in), cut_triangles (how
+    many leaves the curves crossed) and curves (how many there were).
+    Raises InvalidInputError when a curve cannot be followed across the mesh.
+    """
+    kernel = _kernel_and_side(painting, painted_side)
+    return _shotpaint.repaint_to_curves(kernel, float(spacing), float(auto_spacing_edges),
+                                        float(crease_angle_deg), painted_side)

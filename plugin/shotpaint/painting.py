@@ -137,6 +137,30 @@ class Painting:
         Returns a dict: reverted, filled, passes."""
         return self._mesh.filter_corners(float(threshold_degrees))
 
+    def trim(self, start, end, line, region, edge_length=0.0):
+        """Move a stretch of ``region``'s boundary onto a line drawn on the
+        surface (the mesh-painting paper's semi-automatic trim, Fig. 9c).
+
+        ``start`` and ``end`` are points near the same boundary curve of the
+        region, where the stretch begins and ends; ``line`` is the new course,
+        an (n, 3) array of points on the surface from ``start`` to ``end``.
+        Where the line runs inside the region the region is trimmed, where it
+        runs outside it is extended. ``edge_length`` is the size of the leaves
+        made near the line (0: the median of the region's boundary leaves, the
+        painting's own). One undo step. Returns a dict: changed, trimmed and
+        extended (leaves given the other material or the region's),
+        leaves_added, net_leaves, other (the material across the stretch),
+        stretch_length (of the boundary replaced) and edge_length (used).
+        Raises InvalidInputError, changing nothing, when there is no boundary
+        to trim or the points or line are not on it or on the surface.
+        """
+        line = np.asarray(line, dtype=np.float64)
+        if line.ndim != 2 or line.shape[1:] != (3,) or len(line) == 0:
+            raise _shotpaint.InvalidInputError(
+                f"line: give an (n, 3) array of points, got shape {line.shape}")
+        return _shotpaint.trim_boundary(self._mesh, _points(start), _points(end), line,
+                                        _material(region), float(edge_length))
+
     def to_codes(self):
         """The painting as one string per base triangle ("" where unpainted and
         unsplit), PrusaSlicer's mmu_segmentation encoding. :meth:`from_codes`

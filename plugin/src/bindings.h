@@ -12,8 +12,10 @@ void bind_errors(pybind11::module_& m);
 void bind_meshes(pybind11::module_& m);
 // A painting: strokes, undo/redo, the leaf mesh, saving it as text.
 void bind_painting(pybind11::module_& m);
-// Boundary tracing, corner filtering and smoothing.
+// Boundary tracing and smoothing, and repainting to the smooth curves.
 void bind_boundaries(pybind11::module_& m);
+// The semi-automatic trim of a region's boundary onto a drawn line.
+void bind_trim(pybind11::module_& m);
 // CAD parts (B-rep through BRep text), their tessellation and split.
 void bind_cad(pybind11::module_& m);
 // Splitting a painted closed mesh.

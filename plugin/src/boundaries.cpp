@@ -1,10 +1,12 @@
 // The boundaries between painted regions as smooth curves lying on the part
-// (trace, key points, centripetal Catmull-Rom, projection onto the surface).
+// (trace, key points, centripetal Catmull-Rom, projection onto the surface),
+// and the painting repainted to them.
 #include <pybind11/stl.h>
 
 #include "arrays.h"
 #include "bindings.h"
 #include "shotpaint/geometry/boundary_curves.h"
+#include "shotpaint/geometry/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/leaf_mesh.h"
 #include "shotpaint/geometry/painted_mesh.h"
@@ -21,19 +23,31 @@ PaintedSide side_of(const std::string& text) {
   throw InvalidInputError("painted_side: \"" + text + "\" is none of left, right, unknown");
 }
 
-py::list boundaries_of(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
-                       double crease_angle_deg, const std::string& painted_side) {
+BoundaryOptions options_of(double spacing, double auto_spacing_edges, double crease_angle_deg,
+                           const std::string& painted_side) {
   BoundaryOptions o;
   o.spacing = spacing;
   o.auto_spacing_edges = auto_spacing_edges;
   o.crease_angle_deg = crease_angle_deg;
   o.painted_side = side_of(painted_side);
+  return o;
+}
+
+// The painting's leaf mesh and its smooth boundaries. Call without the GIL.
+std::vector<SmoothBoundary> curves_of(PaintedMesh& mesh, const BoundaryOptions& o, LeafMesh& leaves) {
+  mesh.settle();
+  leaves = extract_leaf_mesh(mesh.forest());
+  return smooth_boundaries(leaves, mesh.surface(), o);
+}
+
+py::list boundaries_of(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
+                       double crease_angle_deg, const std::string& painted_side) {
+  const BoundaryOptions o = options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side);
   std::vector<SmoothBoundary> curves;
   {
     py::gil_scoped_release unlocked;
-    mesh.settle();
-    const LeafMesh leaves = extract_leaf_mesh(mesh.forest());
-    curves = smooth_boundaries(leaves, mesh.surface(), o);
+    LeafMesh leaves;
+    curves = curves_of(mesh, o, leaves);
   }
   py::list out;
   for (const SmoothBoundary& c : curves) {
@@ -52,10 +66,37 @@ py::list boundaries_of(PaintedMesh& mesh, double spacing, double auto_spacing_ed
   return out;
 }
 
+// The leaf mesh cut along the smooth curves, each piece in the material on
+// its side: the painted regions bounded by the curves instead of the
+// staircase. The painting itself is not changed.
+py::dict repainted(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
+                   double crease_angle_deg, const std::string& painted_side) {
+  const BoundaryOptions o = options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side);
+  RepaintResult r;
+  std::size_t curve_count = 0;
+  {
+    py::gil_scoped_release unlocked;
+    LeafMesh leaves;
+    const std::vector<SmoothBoundary> curves = curves_of(mesh, o, leaves);
+    curve_count = curves.size();
+    r = repaint_to_curves(leaves, curves);
+  }
+  py::dict d;
+  d["points"] = to_array(r.mesh.mesh.positions);
+  d["triangles"] = to_array(r.mesh.mesh.triangles);
+  d["materials"] = to_array(r.mesh.materials);
+  d["base_of"] = to_array(r.mesh.base_of);
+  d["cut_triangles"] = r.cut_triangles;
+  d["curves"] = curve_count;
+  return d;
+}
+
 }  // namespace
 
 void bind_boundaries(py::module_& m) {
   m.def("smooth_boundaries", &boundaries_of, py::arg("painting"), py::arg("spacing"),
+        py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"));
+  m.def("repaint_to_curves", &repainted, py::arg("painting"), py::arg("spacing"),
         py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"));
 }
 

@@ -9,6 +9,7 @@ PYBIND11_MODULE(_shotpaint, m) {
   shotpaint::python::bind_meshes(m);
   shotpaint::python::bind_painting(m);
   shotpaint::python::bind_boundaries(m);
+  shotpaint::python::bind_trim(m);
   shotpaint::python::bind_cad(m);
   shotpaint::python::bind_mesh_split(m);
   shotpaint::python::bind_haptics(m);

@@ -238,6 +238,55 @@ class TestResults(Case):
         again = results.boundary_wires(obj, kind="polyline")
         self.assertEqual(len(obj.BoundaryGroup.Group), len(again))
 
+    def test_a_trim_notches_the_region_undoes_and_survives_reopening(self):
+        obj = self.painted_box()
+        painting = document.painting_of(obj)
+        before = painting.material_areas()[1]
+        # The dab's straight edge runs along y = 26 for x in 34..46: a notch 6 wide, 3 deep.
+        line = [[37.0, 26.0, 20.0], [37.0, 23.0, 20.0], [43.0, 23.0, 20.0], [43.0, 26.0, 20.0]]
+        dense = np.vstack([np.linspace(line[k], line[k + 1], 12, endpoint=False)
+                           for k in range(3)] + [np.array(line[-1:])])
+        revision = obj.PaintRevision
+        result = document.trim(obj, line[0], line[-1], dense, 1)
+        self.assertTrue(result["changed"])
+        self.assertGreater(result["trimmed"], 0)
+        self.assertEqual(result["extended"], 0)
+        self.assertGreater(obj.PaintRevision, revision)
+        after = painting.material_areas()[1]
+        self.assertAlmostEqual(before - after, 18.0, delta=0.5 * 0.6 * 12.0)
+        trimmed = snapshot(painting)
+        self.assertTrue(document.undo(obj))
+        self.assertAlmostEqual(painting.material_areas()[1], before, places=9)
+        self.assertTrue(document.redo(obj))
+        reopened = self.reopen(obj)
+        self.assertSamePainting(trimmed, document.painting_of(reopened))
+        with self.assertRaises(shotpaint.InvalidInputError):
+            document.trim(reopened, [5.0, 5.0, 20.0], [10.0, 5.0, 20.0],
+                          [[5.0, 5.0, 20.0], [10.0, 5.0, 20.0]], 1)  # far from the region
+        self.assertSamePainting(trimmed, document.painting_of(reopened))
+
+    def test_repainting_gives_a_mesh_per_material_bounded_by_the_curves(self):
+        obj = self.painted_box()
+        obj.removeProperty("RepaintGroup")  # as in a document saved before it existed
+        codes = document.painting_of(obj).to_codes()
+        meshes = results.repainted_meshes(obj)
+        self.assertEqual(sorted(m.ShotpaintMaterial for m in meshes), [0, 1])
+        self.assertEqual(set(obj.RepaintGroup.Group), set(meshes))
+        by_id = {m.ShotpaintMaterial: m for m in meshes}
+        self.assertIn("TPE grip", by_id[1].Label)
+        self.assertEqual(by_id[1].ShotpaintColor, "#2060c0")
+        total = 2 * (BOX[0] * BOX[1] + BOX[0] * BOX[2] + BOX[1] * BOX[2])
+        # FreeCAD keeps mesh points in single precision.
+        self.assertAlmostEqual(sum(m.Mesh.Area for m in meshes) / total, 1.0, places=5)
+        # The dab: a 12 x 12 square and two half discs of radius 6, on the top face.
+        dab = 12.0 * 12.0 + np.pi * 36.0
+        self.assertAlmostEqual(by_id[1].Mesh.Area / dab, 1.0, delta=0.015)
+        points = np.array([(p.x, p.y, p.z) for p in by_id[1].Mesh.Points])
+        self.assertTrue(np.allclose(points[:, 2], BOX[2], atol=1e-5))
+        self.assertEqual(document.painting_of(obj).to_codes(), codes)
+        again = results.repainted_meshes(obj)
+        self.assertEqual(len(obj.RepaintGroup.Group), len(again))
+
     def test_a_skin_split_gives_valid_solids_and_exports(self):
         obj = self.painted_box()
         bodies = results.split(obj, mode="skin", thickness=2.0)

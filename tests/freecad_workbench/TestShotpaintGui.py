@@ -278,18 +278,23 @@ class TestShotpaintGui(unittest.TestCase):
         self.assertGreater(painted, 0.0)
         for mods, expected in ((QtCore.Qt.ControlModifier, 0.0),
                                (QtCore.Qt.ControlModifier | QtCore.Qt.ShiftModifier, painted)):
-            override = QtGui.QKeyEvent(QtCore.QEvent.ShortcutOverride, QtCore.Qt.Key_Z, mods)
-            override.ignore()
-            QtWidgets.QApplication.sendEvent(self.widget, override)
-            self.assertTrue(override.isAccepted(), "the tool let FreeCAD take the undo shortcut")
-            QtWidgets.QApplication.sendEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Z, mods))
-            settle(0.05)
+            self._press_z(mods)
             self.assertEqual(np.asarray(painting.material_areas())[1], expected)
         self.document.undo(self.part)
         self.widget.setFocus()
         QtWidgets.QApplication.postEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
         settle(0.3)
         self.assertIsNone(self.tool_module.active_tool(), "Esc did not end the paint tool")
+
+    def _press_z(self, mods):
+        """Ctrl+Z (or with Shift) on the view, as Qt delivers it: a shortcut
+        override the tool must take, then the key press."""
+        override = QtGui.QKeyEvent(QtCore.QEvent.ShortcutOverride, QtCore.Qt.Key_Z, mods)
+        override.ignore()
+        QtWidgets.QApplication.sendEvent(self.widget, override)
+        self.assertTrue(override.isAccepted(), "the tool let FreeCAD take the undo shortcut")
+        QtWidgets.QApplication.sendEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Z, mods))
+        settle(0.05)
 
     def test_4_bad_selection_gives_one_message_and_no_crash(self):
         group = self.doc.addObject("App::DocumentObjectGroup", "NotAPart")
@@ -426,6 +431,160 @@ class TestShotpaintGui(unittest.TestCase):
             self.assertTrue(os.path.getsize(path) > 0, name)
             self.assertIn(name, export.status.text())
         self.assertEqual(shotpaint_solids(os.path.join(folder, "bodies.step")), 2)
+
+    def _hover(self, tool, x, y):
+        """The surface point the tool's cursor marks under pixel (x, y), or None."""
+        from pivy import coin
+        QtWidgets.QApplication.sendEvent(
+            self.widget, mouse(self.widget, QtCore.QEvent.MouseMove, x, y, QtCore.Qt.NoButton))
+        settle(0.02)
+        cursor = tool.vp.cursor
+        if cursor.switch.whichChild.getValue() != coin.SO_SWITCH_ALL:
+            return None
+        return np.array(cursor.translation.translation.getValue().getValue())
+
+    @staticmethod
+    def _save_side_by_side(path, pictures, centre, size):
+        """Squares of `size` pixels about `centre` cut from each picture, side by side, 320 px high."""
+        size = int(size)
+        x, y = int(centre[0] - size / 2), int(centre[1] - size / 2)
+        tiles = [QtGui.QImage(p).copy(x, y, size, size).scaled(320, 320) for p in pictures]
+        out = QtGui.QImage(320 * len(tiles) + 8 * (len(tiles) - 1), 320, QtGui.QImage.Format_RGB32)
+        out.fill(QtGui.QColor("white"))
+        painter = QtGui.QPainter(out)
+        for i, tile in enumerate(tiles):
+            painter.drawImage(i * 328, 0, tile)
+        painter.end()
+        out.save(path)
+
+    def _open_patch(self, tool, radius):
+        """A surface point facing the camera with surface all round it (rays
+        1.5 radii off hit at nearly the same depth), on the bunny's lower back
+        half, away from the other tests' paint; None if there is none."""
+        points = tool.picker.points
+        lo, hi = points.min(axis=0), points.max(axis=0)
+        into = np.array(tuple(self.view.getViewDirection()), dtype=float)
+        into /= np.linalg.norm(into)
+        start = hi[2] + 1.0  # the view looks down -Z (viewTop)
+        for fx in np.linspace(0.75, 0.55, 5):
+            for fy in np.linspace(0.25, 0.40, 4):
+                x, y = lo[0] + fx * (hi[0] - lo[0]), lo[1] + fy * (hi[1] - lo[1])
+                hits = [tool.picker.pick([x + dx, y + dy, start], into)
+                        for dx, dy in ((0, 0), (1.5 * radius, 0), (-1.5 * radius, 0),
+                                       (0, 1.5 * radius), (0, -1.5 * radius))]
+                if all(hits) and np.ptp([p[2] for p, _ in hits]) < radius:
+                    return np.array(hits[0][0])
+        return None
+
+    def _drag(self, tool, a, b, steps=16, shot=None):
+        left = QtCore.Qt.LeftButton
+        QtWidgets.QApplication.postEvent(
+            self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, a[0], a[1], left))
+        settle(0.05)
+        self.assertTrue(tool.dragging, "the press on the part started no line")
+        for t in np.linspace(0.0, 1.0, steps)[1:]:
+            x, y = (1 - t) * np.asarray(a) + t * np.asarray(b)
+            QtWidgets.QApplication.sendEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseMove, x, y, left))
+            settle(0.01)
+        if shot:  # at the widget's size, so that widget pixels are picture pixels
+            self.view.saveImage(shot, self.widget.width(), self.widget.height(), "White")
+        QtWidgets.QApplication.postEvent(
+            self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, b[0], b[1], QtCore.Qt.NoButton))
+        settle(0.2)
+
+    def test_5u_trim_tool_notches_a_dab_and_repaint_makes_meshes(self):
+        from shotpaint_freecad import gui_panels
+        import shotpaint
+        painting = self.document.painting_of(self.part)
+        Gui.Selection.clearSelection()
+        # Only the bunny in view (the split test added a box 500 times its size).
+        visible = [o for o in self.doc.Objects if o.ViewObject is not None and o.ViewObject.Visibility]
+        for o in visible:
+            o.ViewObject.Visibility = o is self.part
+        self.view.viewTop()
+        self.view.fitAll()
+        settle(0.2)
+        self.addCleanup(lambda: [setattr(o.ViewObject, "Visibility", True) for o in visible])
+        panel = gui_panels.show_panel(gui_panels.BoundariesPanel(self.part))
+        panel.region.setCurrentIndex(panel.region.findData(3))
+        panel.trim_button.setChecked(True)
+        tool = self.tool_module.active_tool()
+        self.assertEqual((type(tool).__name__, tool.region), ("TrimTool", 3))
+        radius = 0.04 * painting.diagonal
+        centre = self._open_patch(tool, radius)
+        self.assertIsNotNone(centre, "no open patch of the bunny faces the camera")
+        vw, vh = self.view.getSize()  # the GL viewport, in device pixels
+        scale = vw / self.widget.width()
+
+        def screen(p):  # Coin counts rows from the bottom, in device pixels
+            x, y = self.view.getPointOnScreen(FreeCAD.Vector(*p))
+            return np.array([x / scale, (vh - y) / scale], dtype=float)
+        hit = self._hover(tool, *screen(centre))
+        self.assertIsNotNone(hit, "the cursor is not on the part where getPointOnScreen says")
+        self.assertLess(np.linalg.norm(hit - centre), 0.15 * radius)  # a pixel or two
+        self.document.paint(self.part, [centre], radius, 3)
+        before = np.asarray(painting.material_areas())[3]
+        curves = [c for c in shotpaint.boundaries(painting) if 3 in (c.left, c.right)]
+        self.assertEqual(len(curves), 1)
+        pixels = np.array([screen(p) for p in curves[0].points])
+        c0 = screen(centre)
+        angle = np.degrees(np.arctan2(pixels[:, 1] - c0[1], pixels[:, 0] - c0[0]))
+        ends = [pixels[np.argmin(np.abs(angle - a))] for a in (-40.0, 40.0)]
+        for end in ends:  # both ends are on view: the cursor lands on the boundary
+            hit = self._hover(tool, *end)
+            self.assertIsNotNone(hit)
+            self.assertLess(np.min(np.linalg.norm(curves[0].points - hit, axis=1)), 0.02 * radius * 5)
+        # Press on the boundary, drag the chord, release on the boundary: the cap goes.
+        during = os.path.join(tempfile.mkdtemp(), "during.png")
+        self._drag(tool, ends[0], ends[1], shot=during)
+        self.assertEqual(len(tool.results), 1, panel.status.text())
+        result = tool.results[0]
+        self.assertGreater(result["trimmed"], 0)
+        self.assertEqual(result["other"], 0)
+        after = np.asarray(painting.material_areas())[3]
+        self.assertTrue(0.02 * before < before - after < 0.15 * before, (before, after))
+        self.assertTrue(panel.status.text().startswith("Trimmed:"), panel.status.text())
+        settle(0.1)
+        after_png = os.path.join(tempfile.mkdtemp(), "after.png")
+        self.view.saveImage(after_png, self.widget.width(), self.widget.height(), "White")
+        self._save_side_by_side(os.path.join(SHOTS, "workbench_trim.png"), (during, after_png), c0,
+                                4.0 * np.linalg.norm(pixels - c0, axis=1).max())
+        from pivy import coin
+        self.assertEqual(self.part.ViewObject.Proxy.line.switch.whichChild.getValue(), coin.SO_SWITCH_NONE)
+        overlay = self.part.ViewObject.Proxy.overlay
+        xyz = overlay.coin_face_corners()
+        face_area = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
+        shown = np.bincount(overlay.face_materials(), weights=face_area, minlength=16)
+        areas = np.asarray(painting.material_areas())
+        self.assertTrue(np.allclose(shown[:15], areas[:15], rtol=1e-4, atol=1e-12),
+                        "the view does not show the trimmed painting")
+        # Ctrl+Z takes the trim back exactly.
+        self._press_z(QtCore.Qt.ControlModifier)
+        self.assertAlmostEqual(np.asarray(painting.material_areas())[3] / before, 1.0, places=12)
+        # A drag from the dab's middle is refused with the reason; nothing changes.
+        codes = painting.to_codes()
+        self._drag(tool, c0, 0.5 * (c0 + ends[1]))
+        self.assertEqual(len(tool.results), 1)
+        self.assertTrue(panel.status.text().startswith("Not trimmed:"), panel.status.text())
+        self.assertEqual(painting.to_codes(), codes)
+        settle(0.2)
+        self.assertIn("trimming failed", report_text())
+        # Repaint to the smooth curves: a mesh per material, the dab's as large as the region.
+        panel._guarded("Repaint to smooth curves", panel._repaint)
+        self.assertTrue(panel.status.text().startswith("Repainted"), panel.status.text())
+        meshes = {m.ShotpaintMaterial: m for m in self.part.RepaintGroup.Group}
+        self.assertIn(3, meshes)
+        # Its edge is the smooth curve through the staircase's key points, inside
+        # the brush's sphere; the staircase and the curve differ by about half
+        # a leaf (d' = R / 10) all round: some 10 % of the area either way.
+        corners = np.array([(p.x, p.y, p.z) for p in meshes[3].Mesh.Points])
+        self.assertLess(np.linalg.norm(corners - centre, axis=1).max(), 1.02 * radius)
+        self.assertTrue(0.9 < meshes[3].Mesh.Area / before < 1.15, meshes[3].Mesh.Area / before)
+        panel.trim_button.setChecked(False)
+        self.assertIsNone(self.tool_module.active_tool())
+        Gui.Control.closeDialog()
+        self.document.undo(self.part)  # the dab
+        settle(0.1)
 
     def test_6_reopened_document_shows_its_painting(self):
         painting = self.document.painting_of(self.part)
