@@ -320,6 +320,12 @@ class TestResults(Case):
         stl = results.export_bodies(obj, os.path.join(self.folder, "bodies.stl"))
         self.assertEqual(len(stl), 2)
         self.assertTrue(all(os.path.getsize(p) > 84 for p in stl))
+        # IGES, read back by FreeCAD's own importer: the same two solids, same volumes.
+        iges = os.path.join(self.folder, "bodies.igs")
+        self.assertEqual(results.export_bodies(obj, iges), [iges])
+        read = Part.read(iges)
+        self.assertEqual(len(read.Solids), 2)
+        self.assertEqual(sorted(round(s.Volume, 1) for s in read.Solids), sorted(round(v, 1) for v in volumes))
 
     def test_a_cut_split_after_reopening(self):
         obj = self.painted_box()
