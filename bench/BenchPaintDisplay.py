@@ -7,7 +7,7 @@ edge midpoints: 1.1M triangles) it measures, in one FreeCAD:
 - the frame: FreeCAD redrawing the view unchanged with nothing shown, with
   FreeCAD's own display of the mesh, and with the painted part's overlay; and
   the overlay's frame right after a sample changed it (no mouse event);
-- a stroke of real mouse events across the part: each move event sent to the
+- strokes of real mouse events across the part: each move event sent to the
   3D view, the paint tool's work in it (pick, kernel sample, overlay update),
   and the time until the frame showing it has been drawn.
 Results: a table on stdout and JSON in SHOTPAINT_BENCH_OUT.
@@ -137,9 +137,6 @@ class BenchPaintDisplay(unittest.TestCase):
                 return result
             painting.add_sample = timed_add
             Gui.Selection.clearSelection()
-            tool = gui_paint_tool.start_tool(part)
-            gui_paint_tool.set_active_tool(tool)
-            settle(0.3)
             w, h = widget.width(), widget.height()
             left = QtCore.Qt.LeftButton
 
@@ -148,59 +145,67 @@ class BenchPaintDisplay(unittest.TestCase):
                 pos = QtCore.QPointF(x, y)
                 return QtGui.QMouseEvent(kind, pos, widget.mapToGlobal(pos.toPoint()), button, buttons,
                                          QtCore.Qt.NoModifier)
-            xs = np.linspace(0.40 * w, 0.60 * w, SAMPLES + 1)
-            y = 0.55 * h
-            QtWidgets.QApplication.postEvent(widget, mouse(QtCore.QEvent.MouseButtonPress, xs[0], y, left))
-            settle(0.2)
-            latency, phases = [], {"event_to_callback": [], "callback_to_return": [],
-                                   "return_to_frame": []}
-            for x in xs[1:]:
-                n, nf = len(tool.samples), len(frames)
-                t0 = time.perf_counter()
-                tool.event_sent_at = t0
-                QtWidgets.QApplication.sendEvent(widget, mouse(QtCore.QEvent.MouseMove, x, y, left))
-                t1 = time.perf_counter()
-                wait_frame(nf)
-                QtWidgets.QApplication.processEvents()
-                if len(tool.samples) > n:
-                    t2 = time.perf_counter()
-                    latency.append((t2 - t0) * 1e3)
-                    last = tool.timings[-1]
-                    phases["event_to_callback"].append(last["enter_s"] * 1e3)
-                    phases["callback_to_return"].append((t1 - last["done_at"]) * 1e3)
-                    phases["return_to_frame"].append((t2 - t1) * 1e3)
-            QtWidgets.QApplication.postEvent(widget, mouse(QtCore.QEvent.MouseButtonRelease, xs[-1], y, QtCore.Qt.NoButton))
+
+            def stroke(tool, y, into):
+                """One stroke of SAMPLES moves across the view at row y."""
+                xs = np.linspace(0.40 * w, 0.60 * w, SAMPLES + 1)
+                QtWidgets.QApplication.postEvent(widget, mouse(QtCore.QEvent.MouseButtonPress, xs[0], y, left))
+                settle(0.2)
+                for x in xs[1:]:
+                    n, nf = len(tool.samples), len(frames)
+                    t0 = time.perf_counter()
+                    tool.event_sent_at = t0
+                    QtWidgets.QApplication.sendEvent(widget, mouse(QtCore.QEvent.MouseMove, x, y, left))
+                    t1 = time.perf_counter()
+                    wait_frame(nf)
+                    QtWidgets.QApplication.processEvents()
+                    if len(tool.samples) > n:
+                        t2 = time.perf_counter()
+                        last = tool.timings[-1]
+                        into["stroke_to_picture"].append((t2 - t0) * 1e3)
+                        into["event_to_callback"].append(last["enter_s"] * 1e3)
+                        into["pick"].append(last["pick_ms"])
+                        into["kernel_and_overlay"].append(last["paint_ms"])
+                        into["callback_to_return"].append((t1 - last["done_at"]) * 1e3)
+                        into["return_to_frame"].append((t2 - t1) * 1e3)
+                QtWidgets.QApplication.postEvent(widget, mouse(QtCore.QEvent.MouseButtonRelease, xs[-1], y, QtCore.Qt.NoButton))
+                settle(0.3)
+            # Two strokes, on two rows.
+            phases = {k: [] for k in ("stroke_to_picture", "event_to_callback", "pick",
+                                      "kernel_and_overlay", "callback_to_return", "return_to_frame")}
+            tool = gui_paint_tool.start_tool(part)
+            gui_paint_tool.set_active_tool(tool)
             settle(0.3)
+            for row in (0.50, 0.60):
+                stroke(tool, row * h, phases)
             gui_paint_tool.stop_active_tool()
             del painting.add_sample
             painted = float(np.asarray(document.painting_of(part).material_areas())[1])
             results.append({"mesh": label, "triangles": int(len(tris)), "view_px": [w, h],
-                            "idle_frame_ms": shown, "stroke_to_picture_ms": stats(latency),
-                            "pick_ms": stats([t["pick_ms"] for t in tool.timings]),
-                            "kernel_and_overlay_ms": stats([t["paint_ms"] for t in tool.timings]),
-                            "kernel_ms": stats(kernel_ms[1:]),
+                            "frame_ms": shown, "kernel_ms": stats(kernel_ms[1:]),
                             "phases_ms": {k: stats(v) for k, v in phases.items()},
                             "painted_area": painted})
-            self.assertGreater(painted, 0.0, f"the stroke painted nothing on the {label}")
+            self.assertGreater(len(phases["stroke_to_picture"]), SAMPLES,
+                               f"the strokes missed the {label}")
             FreeCAD.closeDocument(doc.Name)
             settle(0.3)
-        lines = ["| mesh | triangles | frame: nothing / FreeCAD's mesh / overlay / overlay after a sample (p50 ms) | "
-                 "stroke to picture p50 / p90 / max ms | pick p50 ms | kernel + overlay p50 / p90 ms | kernel p50 / p90 ms |",
-                 "|---|---|---|---|---|---|---|"]
+        lines = ["| mesh | triangles | frame: nothing / FreeCAD's mesh / overlay / overlay after a sample (p50 ms) | kernel sample p50 / p90 ms |",
+                 "|---|---|---|---|"]
         for r in results:
-            f, s, k = r["idle_frame_ms"], r["stroke_to_picture_ms"], r["kernel_and_overlay_ms"]
+            f, k = r["frame_ms"], r["kernel_ms"]
             lines.append(f"| {r['mesh']} | {r['triangles']:,} | {f['nothing']['p50']:.1f} / "
                          f"{f['freecad_mesh']['p50']:.1f} / {f['overlay']['p50']:.1f} / "
-                         f"{f['overlay_after_a_sample']['p50']:.1f} | "
-                         f"{s['p50']:.1f} / {s['p90']:.1f} / {s['max']:.1f} | {r['pick_ms']['p50']:.2f} | "
-                         f"{k['p50']:.1f} / {k['p90']:.1f} | {r['kernel_ms']['p50']:.2f} / "
-                         f"{r['kernel_ms']['p90']:.2f} |")
-        lines += ["", "| mesh | event to our callback | our callback's end to the event's return | "
-                  "event's return to frame drawn (p50 ms) |", "|---|---|---|---|"]
+                         f"{f['overlay_after_a_sample']['p50']:.1f} | {k['p50']:.2f} / {k['p90']:.2f} |")
+        lines += ["", "| mesh | stroke to picture p50 / p90 / max ms | event to our code p50 | "
+                  "pick p50 | kernel + overlay p50 / p90 | our return to frame drawn p50 |",
+                  "|---|---|---|---|---|---|"]
         for r in results:
-            p = r["phases_ms"]
-            lines.append(f"| {r['mesh']} | {p['event_to_callback']['p50']:.1f} | "
-                         f"{p['callback_to_return']['p50']:.1f} | {p['return_to_frame']['p50']:.1f} |")
+            d = r["phases_ms"]
+            s = d["stroke_to_picture"]
+            lines.append(f"| {r['mesh']} | {s['p50']:.1f} / {s['p90']:.1f} / {s['max']:.1f} | "
+                         f"{d['event_to_callback']['p50']:.1f} | {d['pick']['p50']:.2f} | "
+                         f"{d['kernel_and_overlay']['p50']:.1f} / {d['kernel_and_overlay']['p90']:.1f} | "
+                         f"{d['return_to_frame']['p50']:.1f} |")
         print("\n".join(lines))
         out = os.environ.get("SHOTPAINT_BENCH_OUT")
         if out:

@@ -20,6 +20,7 @@ from . import palette, storage
 TYPE = "Shotpaint::PaintedPart"
 CAD_EXTENSIONS = (".step", ".stp", ".iges", ".igs", ".brep", ".brp")
 MESH_EXTENSIONS = (".stl", ".obj", ".ply", ".off", ".3mf")
+TRANSACTION_PREFIX = "Shotpaint: "  # names the document's undo steps that are painting
 LISTENER_KINDS = ("sample", "stroke", "undo", "redo", "restore", "replace")
 RADIUS_OF_DIAGONAL = 0.02
 DESCRIPTION = ("Shotpaint painted part: open it with the Shotpaint workbench installed to "
@@ -47,6 +48,7 @@ class PaintedPart:
         self.cad = None           # shotpaint.CadPart with the painted tessellation
         self.last_split = None    # (CadSplit or MeshSplit, settings) of the last split
         self.load_error = ""
+        self.revision = 0         # PaintRevision as the painting last left it
 
     # FreeCAD 0.20.2 with Python 3.11 calls one pair or the other.
     def __getstate__(self):
@@ -64,6 +66,21 @@ class PaintedPart:
     def execute(self, obj):
         pass
 
+    def onChanged(self, obj, prop):
+        """FreeCAD's undo and redo restore PaintRevision: the painting follows,
+        one kernel step per revision (see _changed)."""
+        if prop != "PaintRevision" or getattr(self, "painting", None) is None:
+            return
+        diff = obj.PaintRevision - self.revision
+        if diff == 0:
+            return  # our own change
+        self.revision = obj.PaintRevision
+        step = self.painting.undo if diff < 0 else self.painting.redo
+        done = sum(1 for _ in range(abs(diff)) if step())
+        if done:
+            self.codes_dirty = True
+            _notify(obj, "undo" if diff < 0 else "redo")
+
     def onDocumentRestored(self, obj):
         self._start_runtime()
         try:
@@ -75,6 +92,7 @@ class PaintedPart:
                 App.Console.PrintWarning(f"Shotpaint: {resampled} triangles of {obj.Label} were "
                                          "resampled while reading its painting\n")
             self.painting = painting
+            self.revision = obj.PaintRevision
         except (shotpaint.Error, storage.StorageError, ValueError) as e:
             self.load_error = f"the painting of {obj.Label} could not be restored: {e}"
             App.Console.PrintError(f"Shotpaint: {self.load_error}\n")
@@ -203,7 +221,7 @@ def import_painted_part(doc, path):
             areas = painting.material_areas()
             used = {i: m for i, m in materials.items() if i < len(areas) and areas[i] > 0}
             palette.from_3mf_materials(obj, used)
-            _changed(obj)
+            _changed(obj, record=False)  # part of making the object
             flush(obj)
     else:
         raise PaintedPartError(f"{path}: Shotpaint imports {', '.join(CAD_EXTENSIONS + MESH_EXTENSIONS)}")
@@ -331,10 +349,23 @@ def _notify(obj, kind):
             App.Console.PrintError(f"Shotpaint: a {kind} listener failed: {e}\n")
 
 
-def _changed(obj):
-    """Marks the painting changed: codes stale, document modified."""
-    obj.Proxy.codes_dirty = True
-    obj.PaintRevision = obj.PaintRevision + 1
+def _changed(obj, what="stroke", steps=1, record=True):
+    """Marks the painting changed (codes stale, document modified). Where the
+    document keeps an undo history, the change goes into it as one step,
+    "Shotpaint: <what> (<label>)", which moves PaintRevision on by `steps`
+    (the kernel's undo steps it made): FreeCAD's Edit > Undo and Redo then
+    reach the painting through PaintedPart.onChanged, in order with the
+    document's other changes."""
+    proxy = obj.Proxy
+    proxy.codes_dirty = True
+    doc = obj.Document
+    own = record and bool(doc.UndoMode) and not doc.HasPendingTransaction and not doc.Transacting
+    if own:
+        doc.openTransaction(f"{TRANSACTION_PREFIX}{what} ({obj.Label})")
+    proxy.revision = obj.PaintRevision + max(int(steps), 1)
+    obj.PaintRevision = proxy.revision
+    if own:
+        doc.commitTransaction()
     obj.purgeTouched()
 
 
@@ -351,7 +382,7 @@ def add_sample(obj, point, radius, material):
 def end_stroke(obj):
     changed = painting_of(obj).end_stroke()
     if changed:
-        _changed(obj)
+        _changed(obj, "stroke")
     _notify(obj, "stroke")
     return changed
 
@@ -360,16 +391,54 @@ def paint(obj, points, radius, material):
     """One whole stroke through points; the kernel's result dict."""
     result = painting_of(obj).paint(points, radius, material)
     if result.get("contact", True):
-        _changed(obj)
+        _changed(obj, "stroke")
     _notify(obj, "stroke")
     return result
 
 
+def _next_step(obj, kind):
+    """Where undo (or redo) of obj's painting goes now: "document" (FreeCAD's
+    history, whose next step is this part's painting), "kernel" (no document
+    history to keep in step with: it is off, or has no step left while the
+    painting has) or None (nothing to do). Raises PaintedPartError when the
+    document's next step is something else: taking the painting's would make
+    the two histories part ways."""
+    doc = obj.Document
+    names = (doc.UndoNames if kind == "undo" else doc.RedoNames) if doc.UndoMode else []
+    if names:
+        if names[0].startswith(TRANSACTION_PREFIX) and names[0].endswith(f"({obj.Label})"):
+            return "document"
+        raise PaintedPartError(f"the document's next step to {kind} is \"{names[0]}\", not "
+                               f"painting on {obj.Label}: use Edit > {kind.capitalize()}")
+    painting = painting_of(obj)
+    return "kernel" if (painting.undo_count if kind == "undo" else painting.redo_count) else None
+
+
+def can_step(obj, kind):
+    """Whether undo(obj) (kind "undo") or redo(obj) would take a painting step now."""
+    try:
+        return _next_step(obj, kind) is not None
+    except PaintedPartError:
+        return False
+
+
 def _history(obj, kind):
+    where = _next_step(obj, kind)
+    if where == "document":
+        before = obj.PaintRevision
+        doc = obj.Document
+        doc.undo() if kind == "undo" else doc.redo()
+        return obj.PaintRevision != before
+    if where is None:
+        return False
     painting = painting_of(obj)
     done = painting.undo() if kind == "undo" else painting.redo()
     if done:
-        _changed(obj)
+        proxy = obj.Proxy
+        proxy.codes_dirty = True
+        proxy.revision = obj.PaintRevision + 1  # no history to record it in
+        obj.PaintRevision = proxy.revision
+        obj.purgeTouched()
         _notify(obj, kind)
     return done
 
@@ -385,8 +454,9 @@ def redo(obj):
 def filter_corners(obj, threshold_degrees=135.0):
     """The kernel's sharp-corner filter (one undo step)."""
     result = painting_of(obj).filter_corners(threshold_degrees)
-    _changed(obj)
-    _notify(obj, "replace")
+    if result["changed"]:  # else the kernel made no undo step either
+        _changed(obj, "corner filter")
+        _notify(obj, "replace")
     return result
 
 
@@ -395,15 +465,16 @@ def trim(obj, start, end, line, region, edge_length=0.0):
     drawn line (Painting.trim; one undo step). Returns the kernel's dict."""
     result = painting_of(obj).trim(start, end, line, region, edge_length)
     if result["changed"]:
-        _changed(obj)
+        _changed(obj, "trim")
     _notify(obj, "stroke")
     return result
 
 
 def replace_painting(obj, codes):
-    """Replaces the whole painting by codes (Painting.to_codes); clears undo."""
+    """Replaces the whole painting by codes (Painting.to_codes); clears the
+    painting's undo history (FreeCAD's undo does not reach past it)."""
     resampled = painting_of(obj).from_codes(codes)
-    _changed(obj)
+    _changed(obj, record=False)
     _notify(obj, "replace")
     return resampled
 
@@ -432,7 +503,9 @@ def start_haptics(obj, device="sim", **options):
     painting = painting_of(obj)
     options.setdefault("radius", float(getattr(obj.Radius, "Value", obj.Radius)))
     options.setdefault("material", max(1, int(obj.ActiveMaterial)))
-    return shotpaint.HapticSession(painting, device=device, **options)
+    session = shotpaint.HapticSession(painting, device=device, **options)
+    obj.Proxy.haptic_undo_base = painting.undo_count
+    return session
 
 
 def haptic_step(obj, session):
@@ -449,6 +522,8 @@ def stop_haptics(obj, session):
     """Stop the session's loops; returns its report."""
     report = session.stop()
     if report.get("samples_painted"):
-        _changed(obj)
+        # The session's strokes are one step of the document's history.
+        strokes = painting_of(obj).undo_count - getattr(obj.Proxy, "haptic_undo_base", 0)
+        _changed(obj, "stylus session", steps=strokes)
     _notify(obj, "stroke")
     return report

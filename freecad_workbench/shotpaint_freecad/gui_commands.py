@@ -153,7 +153,7 @@ class UndoStroke(_Command):
 
     def IsActive(self):
         obj = current_part() if FreeCAD.ActiveDocument else None
-        return obj is not None and _has_painting(obj) and document.painting_of(obj).undo_count > 0
+        return obj is not None and _has_painting(obj) and document.can_step(obj, "undo")
 
     def run(self):
         document.undo(current_part())
@@ -165,7 +165,7 @@ class RedoStroke(_Command):
 
     def IsActive(self):
         obj = current_part() if FreeCAD.ActiveDocument else None
-        return obj is not None and _has_painting(obj) and document.painting_of(obj).redo_count > 0
+        return obj is not None and _has_painting(obj) and document.can_step(obj, "redo")
 
     def run(self):
         document.redo(current_part())

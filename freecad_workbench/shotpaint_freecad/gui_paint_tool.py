@@ -59,11 +59,12 @@ def gl_widget(view=None):
 
 
 class _ViewFilter(QtCore.QObject):
-    """Qt-side input the Coin callbacks do not get reliably: Ctrl+wheel, the
-    button release ending a stroke (the navigation style may keep it), and
-    Ctrl+Z / Ctrl+Shift+Z / Ctrl+Y, which undo and redo strokes while the tool
-    is on (FreeCAD's own undo would otherwise take them, and it knows nothing
-    of the painting)."""
+    """Qt-side input the Coin callbacks do not get reliably: Ctrl+wheel, and
+    the button release ending a stroke (the navigation style may keep it).
+    Ctrl+Z, Ctrl+Shift+Z and Ctrl+Y are FreeCAD's Edit > Undo and Redo, which
+    reach the painting through the document's history; while the tool is busy
+    (a stroke or a stylus session on) they are held back, so a step never
+    goes while it is being made."""
 
     def __init__(self, tool):
         super().__init__()
@@ -83,15 +84,8 @@ class _ViewFilter(QtCore.QObject):
     def eventFilter(self, watched, event):
         kind = event.type()
         if kind in (QtCore.QEvent.ShortcutOverride, QtCore.QEvent.KeyPress) and \
-                self._history_key(event) is not None and not self.tool.dragging:
-            if kind == QtCore.QEvent.ShortcutOverride:
-                event.accept()  # the key comes to us as a key press, not to FreeCAD's undo
-                return True
-            try:
-                step = document.undo if self._history_key(event) == "undo" else document.redo
-                step(self.tool.obj)
-            except Exception as exc:
-                self.tool._fail(exc)
+                self._history_key(event) is not None and self.tool.busy:
+            event.accept()  # the key comes to us, not to FreeCAD's undo, and does nothing
             return True
         if kind == QtCore.QEvent.Wheel and event.modifiers() & QtCore.Qt.ControlModifier:
             notches = event.angleDelta().y() / 120.0
@@ -247,6 +241,11 @@ class PaintTool:
         self.vp.cursor.hide()
 
     # -- settings -----------------------------------------------------------
+    @property
+    def busy(self):
+        """True while a step is being made (undo must wait)."""
+        return self.dragging
+
     @property
     def material(self):
         return 0 if self.eraser else int(self.obj.ActiveMaterial)

@@ -25,6 +25,7 @@ class StylusTool(gui_paint_tool.PaintTool):
     """The paint tool's picking and cursor, with a haptic session doing the painting."""
 
     action = "stylus painting"
+    busy = True  # the session paints strokes of its own until it stops
     greeting = "the stylus paints where it touches the part; Esc ends."
 
     def __init__(self, obj, device="sim", on_radius=None, **session_options):

@@ -132,9 +132,10 @@ class Painting:
         return self._mesh.material_areas()
 
     def filter_corners(self, threshold_degrees=135.0):
-        """Remove painted leaves that stick out as sharp corners (one undo step).
+        """Remove painted leaves that stick out as sharp corners (one undo step,
+        when it changed anything).
 
-        Returns a dict: reverted, filled, passes."""
+        Returns a dict: changed, reverted, filled, passes."""
         return self._mesh.filter_corners(float(threshold_degrees))
 
     def trim(self, start, end, line, region, edge_length=0.0):

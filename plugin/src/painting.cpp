@@ -142,12 +142,14 @@ py::dict filter_corners(PaintedMesh& mesh, double threshold_degrees) {
   CornerFilterOptions o;
   o.threshold_degrees = threshold_degrees;
   CornerFilterResult r;
+  bool changed = false;
   {
     py::gil_scoped_release unlocked;
     mesh.settle();
-    mesh.edit_as_step([&](SubdivisionForest& forest) { r = filter_sharp_corners(forest, o); });
+    changed = mesh.edit_as_step([&](SubdivisionForest& forest) { r = filter_sharp_corners(forest, o); });
   }
   py::dict d;
+  d["changed"] = changed;
   d["reverted"] = r.reverted;
   d["filled"] = r.filled;
   d["passes"] = r.passes;

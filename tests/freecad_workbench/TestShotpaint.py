@@ -154,6 +154,55 @@ class TestPaint(Case):
         self.assertEqual(kinds, ["stroke"] + ["sample"] * 20 + ["stroke", "undo", "undo", "redo"])
         self.assertEqual(obj.PaintRevision, 5)
 
+    def test_freecads_own_undo_reaches_the_painting_in_order(self):
+        self.doc.UndoMode = 1  # as in the GUI (freecadcmd documents start without undo)
+        obj = self.box_part()
+        painting = document.painting_of(obj)
+        blank = snapshot(painting)
+        document.paint(obj, DAB, 6.0, 1)
+        painted = snapshot(painting)
+        document.paint(obj, [[10.0, 10.0, BOX[2]], [20.0, 10.0, BOX[2]]], 3.0, 2)
+        both = snapshot(painting)
+        step = f"Shotpaint: stroke ({obj.Label})"
+        self.assertEqual(self.doc.UndoNames[:2], [step, step])
+        # Another change on top: the part's own undo refuses to jump it, FreeCAD's takes it first.
+        box = self.doc.getObject("Box")
+        self.doc.openTransaction("Move the box")
+        box.Placement.Base = App.Vector(0, 0, 5)
+        self.doc.commitTransaction()
+        with self.assertRaisesRegex(document.PaintedPartError, "Move the box"):
+            document.undo(obj)
+        self.assertFalse(document.can_step(obj, "undo"))
+        self.doc.undo()
+        self.assertEqual(box.Placement.Base.z, 0.0)
+        self.assertSamePainting(both, painting)
+        self.assertTrue(document.can_step(obj, "undo"))
+        self.doc.undo()
+        self.assertSamePainting(painted, painting)
+        self.assertTrue(document.undo(obj))  # the part's own undo: FreeCAD's next step
+        self.assertSamePainting(blank, painting)
+        self.assertEqual(self.doc.RedoNames[:2], [step, step])
+        self.doc.redo()
+        self.assertSamePainting(painted, painting)
+        # The corner filter is a step too, named for what it did (here it
+        # fills the notch a thin stroke across the dab's edge leaves).
+        document.paint(obj, [[46.0, 26.5, BOX[2]], [46.0, 24.0, BOX[2]]], 0.6, 0)
+        notched = snapshot(painting)
+        self.assertTrue(document.filter_corners(obj, 135.0)["changed"])
+        self.assertEqual(self.doc.UndoNames[0], f"Shotpaint: corner filter ({obj.Label})")
+        self.assertEqual(self.doc.RedoNames, [])
+        self.doc.undo()
+        self.assertSamePainting(notched, painting)
+        # A filter that changes nothing is no step (an undo would take the stroke back).
+        names = self.doc.UndoNames
+        self.doc.undo()
+        self.assertSamePainting(painted, painting)
+        self.assertFalse(document.filter_corners(obj, 1.0)["changed"])
+        self.assertEqual(len(self.doc.UndoNames), len(names) - 1)
+        # What the document saves is the painting as it is after the undos.
+        reopened = self.reopen(obj)
+        self.assertSamePainting(painted, document.painting_of(reopened))
+
     def test_the_palette_adds_renames_and_recolours(self):
         obj = self.box_part()
         added = palette.add_material(obj, name="TPE grip", color="#2060C0")

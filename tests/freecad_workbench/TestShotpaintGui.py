@@ -268,33 +268,41 @@ class TestShotpaintGui(unittest.TestCase):
         QtWidgets.QApplication.sendEvent(self.widget, wheel)
         settle(0.05)
         self.assertAlmostEqual(tool.radius, r0 * 1.1, delta=r0 * 1e-6)
-        # Ctrl+Z and Ctrl+Shift+Z undo and redo strokes while the tool is on:
-        # the shortcut-override event is taken (so FreeCAD's own undo does not
-        # fire) and the key press that follows does it.
+        # Ctrl+Z and Ctrl+Shift+Z are FreeCAD's Edit > Undo and Redo (the tool
+        # leaves the shortcut to them), and they reach the painting.
         painting = self.document.painting_of(self.part)
         centre = painting.base_points[painting.base_triangles[30000]].mean(axis=0)
         self.document.paint(self.part, [centre], painting.diagonal * 0.03, 1)
         painted = np.asarray(painting.material_areas())[1]
         self.assertGreater(painted, 0.0)
-        for mods, expected in ((QtCore.Qt.ControlModifier, 0.0),
-                               (QtCore.Qt.ControlModifier | QtCore.Qt.ShiftModifier, painted)):
-            self._press_z(mods)
-            self.assertEqual(np.asarray(painting.material_areas())[1], expected)
+        self.assertTrue(self.doc.UndoNames[0].startswith("Shotpaint: stroke"), self.doc.UndoNames[:1])
+        self.assertFalse(self._shortcut_taken(QtCore.Qt.ControlModifier))
+        for command, expected in (("Std_Undo", 0.0), ("Std_Redo", painted)):
+            Gui.runCommand(command)
+            settle(0.05)
+            self.assertEqual(np.asarray(painting.material_areas())[1], expected, command)
+        # In the middle of a stroke the keys are held back: nothing is undone.
+        tool.dragging = True
+        try:
+            self.assertTrue(self._shortcut_taken(QtCore.Qt.ControlModifier))
+            QtWidgets.QApplication.sendEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Z, QtCore.Qt.ControlModifier))
+            settle(0.05)
+            self.assertEqual(np.asarray(painting.material_areas())[1], painted)
+        finally:
+            tool.dragging = False
         self.document.undo(self.part)
         self.widget.setFocus()
         QtWidgets.QApplication.postEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
         settle(0.3)
         self.assertIsNone(self.tool_module.active_tool(), "Esc did not end the paint tool")
 
-    def _press_z(self, mods):
-        """Ctrl+Z (or with Shift) on the view, as Qt delivers it: a shortcut
-        override the tool must take, then the key press."""
+    def _shortcut_taken(self, mods):
+        """Whether the tool takes Ctrl+Z (with mods) from FreeCAD's shortcut,
+        as Qt asks it with a shortcut-override event."""
         override = QtGui.QKeyEvent(QtCore.QEvent.ShortcutOverride, QtCore.Qt.Key_Z, mods)
         override.ignore()
         QtWidgets.QApplication.sendEvent(self.widget, override)
-        self.assertTrue(override.isAccepted(), "the tool let FreeCAD take the undo shortcut")
-        QtWidgets.QApplication.sendEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Z, mods))
-        settle(0.05)
+        return override.isAccepted()
 
     def test_4_bad_selection_gives_one_message_and_no_crash(self):
         group = self.doc.addObject("App::DocumentObjectGroup", "NotAPart")
@@ -558,8 +566,10 @@ class TestShotpaintGui(unittest.TestCase):
         areas = np.asarray(painting.material_areas())
         self.assertTrue(np.allclose(shown[:15], areas[:15], rtol=1e-4, atol=1e-12),
                         "the view does not show the trimmed painting")
-        # Ctrl+Z takes the trim back exactly.
-        self._press_z(QtCore.Qt.ControlModifier)
+        # Edit > Undo (Ctrl+Z) takes the trim back exactly.
+        self.assertTrue(self.doc.UndoNames[0].startswith("Shotpaint: trim"), self.doc.UndoNames[:1])
+        Gui.runCommand("Std_Undo")
+        settle(0.1)
         self.assertAlmostEqual(np.asarray(painting.material_areas())[3] / before, 1.0, places=12)
         # A drag from the dab's middle is refused with the reason; nothing changes.
         codes = painting.to_codes()
