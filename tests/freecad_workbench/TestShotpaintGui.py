@@ -395,6 +395,16 @@ class TestShotpaintGui(unittest.TestCase):
         self.assertLess(np.dot(np.mean(forces, axis=0), into), 0.0)
         settle(0.3)  # the report view shows new lines on its next event round
         self.assertIn("stylus stopped", report_text())
+        # The whole session is one step of the document's history: Edit > Undo takes it back.
+        self.assertTrue(self.doc.UndoNames[0].startswith("Shotpaint: stylus session"), self.doc.UndoNames[:1])
+        after = np.asarray(painting.material_areas())[1:].sum()
+        Gui.runCommand("Std_Undo")
+        settle(0.1)
+        self.assertEqual(np.asarray(painting.material_areas())[1:].sum(), before)
+        self.assertEqual(painting.undo_count, strokes)
+        Gui.runCommand("Std_Redo")
+        settle(0.1)
+        self.assertAlmostEqual(np.asarray(painting.material_areas())[1:].sum(), after, places=12)
 
     def test_5t_split_panel_splits_and_cancels_and_export_panel_writes(self):
         import Part
