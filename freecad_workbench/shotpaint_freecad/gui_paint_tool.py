@@ -38,11 +38,41 @@ def set_active_tool(tool):
     _active = tool
 
 
-def stop_active_tool():
+def stop_active_tool(abandoned=False):
+    """End the active tool; `abandoned`: its part is going, so an unfinished
+    step is dropped instead of recorded in the document."""
     global _active
     if _active is not None:
         tool, _active = _active, None
-        tool.stop()
+        tool.stop(abandoned=abandoned)
+
+
+class _DocumentWatch:
+    """Ends the tool (and closes its panel) when its painted part is deleted or
+    its document closed, before anything can reach what is gone."""
+
+    def _end_if(self, gone):
+        tool = _active
+        if tool is None:
+            return
+        try:
+            hit = gone(tool.obj)
+        except Exception:  # the object is half gone already
+            hit = True
+        if hit:
+            if Gui.Control.activeDialog():
+                Gui.Control.closeDialog()
+            stop_active_tool(abandoned=True)
+
+    def slotDeletedObject(self, obj):
+        self._end_if(lambda mine: mine is obj or mine.Name == obj.Name and mine.Document is obj.Document)
+
+    def slotDeletedDocument(self, doc):
+        self._end_if(lambda mine: mine.Document is doc or mine.Document.Name == doc.Name)
+
+
+_watch = _DocumentWatch()
+FreeCAD.addDocumentObserver(_watch)
 
 
 def gl_widget(view=None):
@@ -216,9 +246,12 @@ class PaintTool:
             self._widget = widget
         FreeCAD.Console.PrintMessage(f"Shotpaint: {self.greeting}\n")
 
-    def stop(self):
+    def stop(self, abandoned=False):
         if self.dragging:
-            self._end_stroke()
+            if abandoned:
+                self._drop_stroke()
+            else:
+                self._end_stroke()
         for event_type, cb in self._callbacks:
             try:
                 self.view.removeEventCallbackPivy(event_type.getClassTypeId(), cb)
@@ -238,7 +271,10 @@ class PaintTool:
             except Exception:
                 pass
             self._highlight = None
-        self.vp.cursor.hide()
+        try:
+            self.vp.cursor.hide()
+        except Exception:
+            pass  # the view provider may be gone with its part
 
     # -- settings -----------------------------------------------------------
     @property
@@ -350,6 +386,16 @@ class PaintTool:
     def _end_stroke(self):
         self.dragging = False
         document.end_stroke(self.obj)
+
+    def _drop_stroke(self):
+        """Close the kernel's stroke without recording it (the part is going)."""
+        self.dragging = False
+        try:
+            painting = self.obj.Proxy.painting
+            if painting is not None and painting.kernel.stroke_open:
+                painting.end_stroke()
+        except Exception:
+            pass
 
     def _fail(self, exc):
         FreeCAD.Console.PrintError(f"Shotpaint: {self.action} failed: {exc}\n")

@@ -56,8 +56,10 @@ class StylusTool(gui_paint_tool.PaintTool):
         FreeCAD.Console.PrintMessage(f"Shotpaint: painting with the {self.session.device_name} "
                                      "stylus; Esc ends.\n")
 
-    def stop(self):
+    def stop(self, abandoned=False):
         self._timer.stop()
+        if self.report is None and abandoned:
+            self.report = self.session.stop()  # forces to zero; the part is going
         if self.report is None:
             self.report = document.stop_haptics(self.obj, self.session)
             r = self.report
@@ -67,7 +69,7 @@ class StylusTool(gui_paint_tool.PaintTool):
                 f"{r.get('missed_deadlines', 0)} of {r.get('ticks', 0)} ticks late\n")
             if r.get("faulted"):
                 FreeCAD.Console.PrintError(f"Shotpaint: the stylus stopped: {r.get('stop_reason')}\n")
-        super().stop()
+        super().stop(abandoned=abandoned)
 
     # The mouse leads the simulated hand instead of painting itself.
     def _press(self, point):

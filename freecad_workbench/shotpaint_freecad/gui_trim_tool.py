@@ -83,11 +83,14 @@ class TrimTool(gui_paint_tool.PaintTool):
         if self.on_error is not None:
             self.on_error(exc)
 
-    def stop(self):
+    def stop(self, abandoned=False):
         self.line = []
         self.dragging = False  # an unfinished drag is dropped, not applied
-        super().stop()
-        self.vp.line.hide()
+        super().stop(abandoned=abandoned)
+        try:
+            self.vp.line.hide()
+        except Exception:
+            pass  # the view provider may be gone with its part
 
 
 def start_trim(obj, region=None, on_result=None, on_error=None):

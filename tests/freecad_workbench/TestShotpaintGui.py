@@ -628,3 +628,39 @@ class TestShotpaintGui(unittest.TestCase):
                             "the reopened part does not show its painting")
         finally:
             FreeCAD.closeDocument(doc.Name)
+
+    def test_7_deleting_the_part_or_closing_its_document_ends_the_tool(self):
+        import Part
+        from shotpaint_freecad import gui_stylus
+        for how in ("delete", "close", "stylus"):
+            doc = FreeCAD.newDocument(f"Gone_{how}")
+            box = doc.addObject("Part::Feature", "Box")
+            box.Shape = Part.makeBox(10, 10, 10)
+            doc.recompute()
+            part = self.document.create_painted_part(doc, box)
+            Gui.Selection.clearSelection()
+            settle(0.2)
+            if how == "stylus":
+                tool = gui_stylus.start_stylus(part, device="sim", watchdog_ms=100.0)
+                settle(0.2)
+            else:
+                tool = self.tool_module.start_tool(part)
+                tool._press((5.0, 5.0, 10.0))  # a stroke under way
+                self.assertTrue(tool.dragging)
+            seen = report_text()
+            marks = (seen.count("failed"), seen.count("Traceback"))
+            if how == "close":
+                FreeCAD.closeDocument(doc.Name)
+            else:
+                doc.removeObject(part.Name)
+            settle(0.3)
+            self.assertIsNone(self.tool_module.active_tool(), how)
+            self.assertFalse(tool.dragging, how)
+            if how == "stylus":
+                self.assertIsNotNone(tool.report)
+                self.assertFalse(tool.session.state()["running"])
+            now = report_text()
+            self.assertEqual((now.count("failed"), now.count("Traceback")), marks, now[-600:])
+            if how != "close":
+                FreeCAD.closeDocument(doc.Name)
+                settle(0.1)
