@@ -6,7 +6,8 @@ rotate); a press anywhere else is left to the navigation style. Ctrl+wheel
 changes the radius and a button release ends the stroke through a Qt event
 filter on the view's GL widget (Coin gets no wheel event of its own in 0.20,
 and a release whose press we took must not reach FreeCAD's selection). Esc ends
-the tool.
+the tool. Other visible objects of the document in front of the part hide it
+from the tool, as they do from the eye.
 
 A stylus paints through gui_stylus.StylusTool, which keeps this tool's
 picking and cursor and lets a haptic session do the painting.
@@ -23,6 +24,8 @@ from PySide2 import QtCore, QtWidgets
 from . import document
 
 WHEEL_STEP = 1.1          # radius factor per wheel notch
+OCCLUSION_SLACK = 1e-3    # of the diagonal: an object nearer than the part by less hides nothing
+OCCLUSION_DEFLECTION = 2e-3  # of the diagonal: how finely other shapes are meshed for it
 RADIUS_LIMITS = (0.001, 0.5)  # fraction of the part's diagonal
 
 _active = None
@@ -213,6 +216,7 @@ class PaintTool:
         painting = document.painting_of(obj)
         self.painting_diagonal = painting.diagonal
         self.picker = ParallelRayPicker(painting.base_points, painting.base_triangles)
+        self._occluders = (None, None)  # (what they were built from, a picker or None)
         self.verify_pick = None  # a list: each pick also done by Coin, for tests
         self.event_sent_at = None  # perf_counter() of a test's synthetic event
         self.radius = float(getattr(obj.Radius, "Value", obj.Radius))
@@ -224,6 +228,7 @@ class PaintTool:
 
     # -- life cycle -------------------------------------------------------
     def start(self):
+        self.refresh_occluders()
         for event_type, handler in ((coin.SoLocation2Event, self._on_move),
                                     (coin.SoMouseButtonEvent, self._on_button),
                                     (coin.SoKeyboardEvent, self._on_key)):
@@ -311,7 +316,56 @@ class PaintTool:
         near, far = (np.array(p.getValue()) for p in volume.projectPointToLine(pos))
         # The ray starts on the near plane: what lies before it is not shown.
         hit = self.picker.pick(near, far - near)
-        return None if hit is None else hit[0]
+        if hit is None:
+            return None
+        occluders = self._occluders[1]
+        if occluders is not None:
+            blocker = occluders.pick(near, far - near)
+            # Surfaces on the part's own (its source mesh, repainted meshes, skin
+            # bodies) do not hide it; anything clearly nearer does.
+            if blocker is not None and np.linalg.norm(np.subtract(blocker[0], near)) < \
+                    np.linalg.norm(np.subtract(hit[0], near)) - OCCLUSION_SLACK * self.painting_diagonal:
+                return None
+        return hit[0]
+
+    def refresh_occluders(self):
+        """What else the view shows, as triangles the ray tests against: the
+        document's visible Part and Mesh objects other than this part and its
+        source. Rebuilt only when they changed (called at the start and on each
+        press). An object that cannot be meshed is left out, with a warning."""
+        try:
+            self._build_occluders()
+        except Exception as exc:
+            FreeCAD.Console.PrintWarning(f"Shotpaint: objects in front of {self.obj.Label} "
+                                         f"cannot be taken into account: {exc}\n")
+
+    def _build_occluders(self):
+        items = []
+        for o in self.obj.Document.Objects:
+            if o is self.obj or o is getattr(self.obj, "Source", None) or o.ViewObject is None \
+                    or not o.ViewObject.Visibility:
+                continue
+            if o.isDerivedFrom("Mesh::Feature") and o.Mesh.CountFacets:
+                items.append((o, "mesh"))
+            elif o.isDerivedFrom("Part::Feature") and not o.Shape.isNull() and o.Shape.Faces:
+                items.append((o, "shape"))
+        key = tuple((o.Name, kind, o.Placement.toMatrix().A, o.Mesh.CountFacets if kind == "mesh"
+                     else o.Shape.hashCode()) for o, kind in items)
+        if key == self._occluders[0]:
+            return
+        points, triangles, offset = [], [], 0
+        for o, kind in items:
+            if kind == "mesh":
+                p, t = o.Mesh.Topology  # placed
+            else:
+                p, t = o.Shape.tessellate(OCCLUSION_DEFLECTION * self.painting_diagonal)
+            if not t:
+                continue
+            points.append(np.array([tuple(v) for v in p], dtype=np.float64))
+            triangles.append(np.asarray(t, dtype=np.int64) + offset)
+            offset += len(p)
+        picker = ParallelRayPicker(np.vstack(points), np.vstack(triangles)) if points else None
+        self._occluders = (key, picker)
 
     def _pick_coin(self, event_cb):
         """Coin's own pick (every face of the scene: slow on big meshes)."""
@@ -352,6 +406,7 @@ class PaintTool:
             if event.getButton() != coin.SoMouseButtonEvent.BUTTON1:
                 return
             if event.getState() == coin.SoButtonEvent.DOWN:
+                self.refresh_occluders()
                 point = self._pick(event_cb)
                 if point is None:
                     return  # not on the part: let the view navigate

@@ -461,6 +461,61 @@ class TestShotpaintGui(unittest.TestCase):
             return None
         return np.array(cursor.translation.translation.getValue().getValue())
 
+    def _screen(self, p):
+        """The widget pixel (Qt's, from the top left) showing the point p.
+        getPointOnScreen counts the GL viewport's device pixels from the bottom."""
+        vw, vh = self.view.getSize()
+        scale = vw / self.widget.width()
+        x, y = self.view.getPointOnScreen(FreeCAD.Vector(*p))
+        return np.array([x / scale, (vh - y) / scale], dtype=float)
+
+    def _only_the_bunny_in_view(self):
+        """Hide everything but the painted bunny and fit the top view to it;
+        shows it all again when the test ends."""
+        visible = [o for o in self.doc.Objects if o.ViewObject is not None and o.ViewObject.Visibility]
+        for o in visible:
+            o.ViewObject.Visibility = o is self.part
+        self.view.viewTop()
+        self.view.fitAll()
+        settle(0.2)
+        self.addCleanup(lambda: [setattr(o.ViewObject, "Visibility", True) for o in visible])
+
+    def test_3o_an_object_in_front_hides_the_part_from_the_tool(self):
+        import Part
+        self._only_the_bunny_in_view()
+        Gui.Selection.clearSelection()
+        tool = self.tool_module.start_tool(self.part)
+        self.addCleanup(self.tool_module.stop_active_tool)
+        painting = self.document.painting_of(self.part)
+        radius = 0.02 * painting.diagonal
+        centre = self._open_patch(tool, radius)
+        self.assertIsNotNone(centre)
+        px = self._screen(centre)
+        self.assertIsNotNone(self._hover(tool, *px), "the bunny is not under the cursor")
+        size = 0.1 * painting.diagonal
+        top = tool.picker.points[:, 2].max()
+        box = self.doc.addObject("Part::Feature", "InFront")  # between the camera and the bunny
+        box.Shape = Part.makeBox(size, size, size, FreeCAD.Vector(centre[0] - size / 2,
+                                                                  centre[1] - size / 2, top + size))
+        self.doc.recompute()
+        settle(0.2)
+        left = QtCore.Qt.LeftButton
+        strokes = painting.undo_count
+        for shown, paints in ((True, False), (False, True)):
+            box.ViewObject.Visibility = shown
+            # Two clicks in a row on one spot would make a double click.
+            settle(QtWidgets.QApplication.doubleClickInterval() / 1000.0 + 0.1)
+            QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, px[0], px[1], left))
+            settle(0.1)
+            self.assertEqual(tool.dragging, paints, f"box shown: {shown}")
+            QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, px[0], px[1], QtCore.Qt.NoButton))
+            settle(0.1)
+            self.assertEqual(self._hover(tool, *px) is not None, paints, f"box shown: {shown}")
+        self.assertEqual(painting.undo_count, strokes + 1)  # the stroke where the box was not
+        self.document.undo(self.part)
+        self.doc.removeObject(box.Name)
+        Gui.Selection.clearSelection()
+
     @staticmethod
     def _save_side_by_side(path, pictures, centre, size):
         """Squares of `size` pixels about `centre` cut from each picture, side by side, 320 px high."""
@@ -515,14 +570,7 @@ class TestShotpaintGui(unittest.TestCase):
         import shotpaint
         painting = self.document.painting_of(self.part)
         Gui.Selection.clearSelection()
-        # Only the bunny in view (the split test added a box 500 times its size).
-        visible = [o for o in self.doc.Objects if o.ViewObject is not None and o.ViewObject.Visibility]
-        for o in visible:
-            o.ViewObject.Visibility = o is self.part
-        self.view.viewTop()
-        self.view.fitAll()
-        settle(0.2)
-        self.addCleanup(lambda: [setattr(o.ViewObject, "Visibility", True) for o in visible])
+        self._only_the_bunny_in_view()  # the split test added a box 500 times its size
         panel = gui_panels.show_panel(gui_panels.BoundariesPanel(self.part))
         panel.region.setCurrentIndex(panel.region.findData(3))
         panel.trim_button.setChecked(True)
@@ -531,12 +579,7 @@ class TestShotpaintGui(unittest.TestCase):
         radius = 0.04 * painting.diagonal
         centre = self._open_patch(tool, radius)
         self.assertIsNotNone(centre, "no open patch of the bunny faces the camera")
-        vw, vh = self.view.getSize()  # the GL viewport, in device pixels
-        scale = vw / self.widget.width()
-
-        def screen(p):  # Coin counts rows from the bottom, in device pixels
-            x, y = self.view.getPointOnScreen(FreeCAD.Vector(*p))
-            return np.array([x / scale, (vh - y) / scale], dtype=float)
+        screen = self._screen
         hit = self._hover(tool, *screen(centre))
         self.assertIsNotNone(hit, "the cursor is not on the part where getPointOnScreen says")
         self.assertLess(np.linalg.norm(hit - centre), 0.15 * radius)  # a pixel or two
