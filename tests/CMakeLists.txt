@@ -61,6 +61,7 @@ target_link_libraries(haptics_tests PRIVATE shotpaint_haptics GTest::gtest_main)
 # entry points, loaded with dlopen by the tests as libHD.so would be.
 add_library(fake_hd_runtime MODULE haptics/fake_hd_runtime.cpp)
 set_target_properties(fake_hd_runtime PROPERTIES PREFIX "" OUTPUT_NAME "fake_libHD")
+target_include_directories(fake_hd_runtime PRIVATE ${CMAKE_SOURCE_DIR}/haptics/src)  # hd_abi.h
 add_dependencies(haptics_tests fake_hd_runtime)
 target_compile_definitions(haptics_tests PRIVATE
   SHOTPAINT_FAKE_HD="$<TARGET_FILE:fake_hd_runtime>"

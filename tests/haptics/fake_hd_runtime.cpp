@@ -16,31 +16,12 @@
 #include <thread>
 #include <utility>
 
+#include "hd_abi.h"
+
 namespace {
 
-using HHD = unsigned int;
-using HDenum = unsigned int;
-using HDerror = unsigned int;
-using HDushort = unsigned short;
-using HDCallbackCode = unsigned int;
-using HDSchedulerHandle = unsigned long;
-using HDSchedulerCallback = HDCallbackCode (*)(void*);
-struct HDErrorInfo {
-  HDerror errorCode;
-  int internalErrorCode;
-  HHD hHD;
-};
+using namespace shotpaint::haptics::hd;  // the HD API, as the real runtime has it
 
-// Values as in the HD API (see haptics/src/openhaptics_device.cpp).
-constexpr HDerror kSuccess = 0x0000, kInvalidEnum = 0x0100, kInvalidOperation = 0x0102,
-                  kDeviceAlreadyInitiated = 0x0301, kTimerError = 0x0304, kIllegalBegin = 0x0400;
-constexpr HDenum kCurrentButtons = 0x2000, kCurrentPosition = 0x2050, kCurrentVelocity = 0x2051,
-                 kDeviceModelType = 0x2501, kUsableWorkspace = 0x2551, kCalibrationStyle = 0x2555,
-                 kMaxStiffness = 0x2602, kMaxForce = 0x2603, kMaxDamping = 0x2609,
-                 kCurrentForce = 0x2700, kForceOutput = 0x4000, kMaxForceClamping = 0x4001,
-                 kCalibrationOk = 0x5000, kCalibrationNeedsUpdate = 0x5001;
-constexpr HDCallbackCode kCallbackDone = 0;
-constexpr HHD kInvalidHandle = 0xFFFFFFFFu;
 constexpr HHD kHandle = 1;
 
 struct Device {
@@ -50,12 +31,12 @@ struct Device {
   int buttons = 0;
   double max_force_n = 3.3, max_stiffness_n_per_mm = 0.4, max_damping_ns_per_mm = 0.004;
   std::array<double, 6> usable_mm{-80.0, -60.0, -35.0, 80.0, 60.0, 35.0};
-  int calibration_style = 4;  // HD_CALIBRATION_INKWELL, as a Touch
-  HDenum calibration = kCalibrationOk;
-  HDerror fail_init = kSuccess;
+  int calibration_style = static_cast<int>(HD_CALIBRATION_INKWELL);  // as a Touch
+  HDenum calibration = HD_CALIBRATION_OK;
+  HDerror fail_init = HD_SUCCESS;
   int fail_init_internal = 0;
   bool fail_start = false;
-  HDerror inject = kSuccess;  // pushed by the next hdEndFrame
+  HDerror inject = HD_SUCCESS;  // pushed by the next hdEndFrame
   int inject_internal = 0;
   // What the runtime keeps.
   bool initialized = false, force_output = false, in_frame = false;
@@ -78,7 +59,7 @@ struct Device {
 
   void push_error(HDerror code, int internal) {
     if (error_count == errors.size()) return;  // the oldest stay: the stack is full
-    errors[error_count++] = HDErrorInfo{code, internal, initialized ? kHandle : kInvalidHandle};
+    errors[error_count++] = HDErrorInfo{code, internal, initialized ? kHandle : HD_INVALID_HANDLE};
   }
   void stop() {
     running = false;
@@ -106,7 +87,7 @@ void run_callbacks(Device& d) {
   }
   for (const Device::Slot& s : due) {
     if (s.callback == nullptr) continue;
-    if (s.callback(s.data) == kCallbackDone) {
+    if (s.callback(s.data) == HD_CALLBACK_DONE) {
       std::lock_guard lock(d.mutex);
       for (Device::Slot& live : d.slots) {
         if (live.handle == s.handle) live = Device::Slot{};
@@ -138,13 +119,13 @@ HHD hdInitDevice(const char* config_name) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   d.init_name = config_name == nullptr ? "<default>" : config_name;
-  if (d.fail_init != kSuccess) {
+  if (d.fail_init != HD_SUCCESS) {
     d.push_error(d.fail_init, d.fail_init_internal);
-    return kInvalidHandle;
+    return HD_INVALID_HANDLE;
   }
   if (d.initialized) {
-    d.push_error(kDeviceAlreadyInitiated, 0);
-    return kInvalidHandle;
+    d.push_error(HD_DEVICE_ALREADY_INITIATED, 0);
+    return HD_INVALID_HANDLE;
   }
   d.initialized = true;
   return kHandle;
@@ -163,18 +144,18 @@ void hdMakeCurrentDevice(HHD) {}
 HDErrorInfo hdGetError() {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (d.error_count == 0) return HDErrorInfo{kSuccess, 0, kInvalidHandle};
+  if (d.error_count == 0) return HDErrorInfo{HD_SUCCESS, 0, HD_INVALID_HANDLE};
   return d.errors[--d.error_count];  // the most recent first, as the HD API does
 }
 
 const char* hdGetErrorString(HDerror code) {
   switch (code) {
-    case kSuccess: return "fake HD: no error";
-    case kInvalidEnum: return "fake HD: invalid parameter";
-    case kInvalidOperation: return "fake HD: invalid operation";
-    case kDeviceAlreadyInitiated: return "fake HD: device already initiated";
-    case kTimerError: return "fake HD: the servo timer could not be started";
-    case kIllegalBegin: return "fake HD: frame begun twice";
+    case HD_SUCCESS: return "fake HD: no error";
+    case HD_INVALID_ENUM: return "fake HD: invalid parameter";
+    case HD_INVALID_OPERATION: return "fake HD: invalid operation";
+    case HD_DEVICE_ALREADY_INITIATED: return "fake HD: device already initiated";
+    case HD_TIMER_ERROR: return "fake HD: the servo timer could not be started";
+    case HD_ILLEGAL_BEGIN: return "fake HD: frame begun twice";
     default: return "fake HD: device fault";
   }
 }
@@ -182,15 +163,15 @@ const char* hdGetErrorString(HDerror code) {
 void hdEnable(HDenum cap) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (cap == kForceOutput) d.force_output = true;
-  else if (cap != kMaxForceClamping) d.push_error(kInvalidEnum, 0);
+  if (cap == HD_FORCE_OUTPUT) d.force_output = true;
+  else if (cap != HD_MAX_FORCE_CLAMPING) d.push_error(HD_INVALID_ENUM, 0);
 }
 
 void hdStartScheduler() {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   if (d.fail_start) {
-    d.push_error(kTimerError, 7);
+    d.push_error(HD_TIMER_ERROR, 7);
     return;
   }
   if (d.running.exchange(true)) return;
@@ -208,7 +189,7 @@ HDSchedulerHandle hdScheduleAsynchronous(HDSchedulerCallback callback, void* dat
       return s.handle;
     }
   }
-  d.push_error(0x0501, 0);  // HD_SCHEDULER_FULL
+  d.push_error(HD_SCHEDULER_FULL, 0);
   return 0;
 }
 
@@ -223,7 +204,7 @@ void hdUnschedule(HDSchedulerHandle handle) {
 void hdBeginFrame(HHD) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (d.in_frame) d.push_error(kIllegalBegin, 0);
+  if (d.in_frame) d.push_error(HD_ILLEGAL_BEGIN, 0);
   d.in_frame = true;
 }
 
@@ -232,9 +213,9 @@ void hdEndFrame(HHD) {
   std::lock_guard lock(d.mutex);
   d.in_frame = false;
   d.last_force = d.force_output ? d.pending_force : std::array<double, 3>{};
-  if (d.inject != kSuccess) {
+  if (d.inject != HD_SUCCESS) {
     d.push_error(d.inject, d.inject_internal);
-    d.inject = kSuccess;
+    d.inject = HD_SUCCESS;
   }
 }
 
@@ -242,38 +223,38 @@ void hdGetDoublev(HDenum name, double* out) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   switch (name) {
-    case kCurrentPosition: std::copy(d.position_mm.begin(), d.position_mm.end(), out); break;
-    case kCurrentVelocity: std::copy(d.velocity_mm_s.begin(), d.velocity_mm_s.end(), out); break;
-    case kCurrentForce: std::copy(d.pending_force.begin(), d.pending_force.end(), out); break;
-    case kMaxForce: *out = d.max_force_n; break;
-    case kMaxStiffness: *out = d.max_stiffness_n_per_mm; break;
-    case kMaxDamping: *out = d.max_damping_ns_per_mm; break;
-    case kUsableWorkspace: std::copy(d.usable_mm.begin(), d.usable_mm.end(), out); break;
-    default: d.push_error(kInvalidEnum, 0);
+    case HD_CURRENT_POSITION: std::copy(d.position_mm.begin(), d.position_mm.end(), out); break;
+    case HD_CURRENT_VELOCITY: std::copy(d.velocity_mm_s.begin(), d.velocity_mm_s.end(), out); break;
+    case HD_CURRENT_FORCE: std::copy(d.pending_force.begin(), d.pending_force.end(), out); break;
+    case HD_NOMINAL_MAX_FORCE: *out = d.max_force_n; break;
+    case HD_NOMINAL_MAX_STIFFNESS: *out = d.max_stiffness_n_per_mm; break;
+    case HD_NOMINAL_MAX_DAMPING: *out = d.max_damping_ns_per_mm; break;
+    case HD_USABLE_WORKSPACE_DIMENSIONS: std::copy(d.usable_mm.begin(), d.usable_mm.end(), out); break;
+    default: d.push_error(HD_INVALID_ENUM, 0);
   }
 }
 
 void hdGetIntegerv(HDenum name, int* out) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (name == kCurrentButtons) *out = d.buttons;
-  else if (name == kCalibrationStyle) *out = d.calibration_style;
-  else d.push_error(kInvalidEnum, 0);
+  if (name == HD_CURRENT_BUTTONS) *out = d.buttons;
+  else if (name == HD_CALIBRATION_STYLE) *out = d.calibration_style;
+  else d.push_error(HD_INVALID_ENUM, 0);
 }
 
 void hdSetDoublev(HDenum name, const double* in) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (name != kCurrentForce) return d.push_error(kInvalidEnum, 0);
-  if (!d.in_frame) return d.push_error(kInvalidOperation, 0);
+  if (name != HD_CURRENT_FORCE) return d.push_error(HD_INVALID_ENUM, 0);
+  if (!d.in_frame) return d.push_error(HD_INVALID_OPERATION, 0);
   std::copy(in, in + 3, d.pending_force.begin());
 }
 
 const char* hdGetString(HDenum name) {
-  if (name == kDeviceModelType) return "Touch";
+  if (name == HD_DEVICE_MODEL_TYPE) return "Touch";
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  d.push_error(kInvalidEnum, 0);
+  d.push_error(HD_INVALID_ENUM, 0);
   return nullptr;
 }
 
@@ -287,7 +268,7 @@ void hdUpdateCalibration(HDenum style) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   d.updated_calibration_style = static_cast<int>(style);
-  if (d.calibration == kCalibrationNeedsUpdate) d.calibration = kCalibrationOk;
+  if (d.calibration == HD_CALIBRATION_NEEDS_UPDATE) d.calibration = HD_CALIBRATION_OK;
 }
 
 // ---- Test controls ---------------------------------------------------------
@@ -304,11 +285,11 @@ void fake_hd_reset() {
   d.max_stiffness_n_per_mm = 0.4;
   d.max_damping_ns_per_mm = 0.004;
   d.usable_mm = {-80.0, -60.0, -35.0, 80.0, 60.0, 35.0};
-  d.calibration_style = 4;
-  d.calibration = kCalibrationOk;
-  d.fail_init = kSuccess;
+  d.calibration_style = static_cast<int>(HD_CALIBRATION_INKWELL);
+  d.calibration = HD_CALIBRATION_OK;
+  d.fail_init = HD_SUCCESS;
   d.fail_start = false;
-  d.inject = kSuccess;
+  d.inject = HD_SUCCESS;
   d.initialized = d.force_output = d.in_frame = false;
   d.init_name.clear();
   d.pending_force = d.last_force = {};
