@@ -109,7 +109,8 @@ def _add_properties(obj):
     obj.addProperty("App::PropertyFileIncluded", "BaseMesh", group,
                     "The mesh the painting lives on (and the part's BRep)")
     obj.addProperty("App::PropertyFileIncluded", "PaintData", group, "The painting's codes")
-    obj.addProperty("App::PropertyInteger", "PaintRevision", group, "Counts the changes to the painting")
+    obj.addProperty("App::PropertyInteger", "PaintRevision", group,
+                    "The painting's steps: on by each, back by each undo (FreeCAD's undo follows it)")
     obj.addProperty("App::PropertyLength", "Radius", group, "The brush's radius")
     palette.add_properties(obj)
     obj.addProperty("App::PropertyEnumeration", "SplitMode", group,
@@ -436,7 +437,10 @@ def _history(obj, kind):
     if done:
         proxy = obj.Proxy
         proxy.codes_dirty = True
-        proxy.revision = obj.PaintRevision + 1  # no history to record it in
+        # Back a step on undo, on one on redo, as the document's history would
+        # put it: a history that resumes later (FreeCAD's, past its limit)
+        # finds the revision it recorded.
+        proxy.revision = obj.PaintRevision + (-1 if kind == "undo" else 1)
         obj.PaintRevision = proxy.revision
         obj.purgeTouched()
         _notify(obj, kind)

@@ -152,7 +152,7 @@ class TestPaint(Case):
         self.assertTrue(document.redo(obj))
         self.assertSamePainting(painted, painting)
         self.assertEqual(kinds, ["stroke"] + ["sample"] * 20 + ["stroke", "undo", "undo", "redo"])
-        self.assertEqual(obj.PaintRevision, 5)
+        self.assertEqual(obj.PaintRevision, 1)  # two steps on, two back, one on again
 
     def test_freecads_own_undo_reaches_the_painting_in_order(self):
         self.doc.UndoMode = 1  # as in the GUI (freecadcmd documents start without undo)
@@ -202,6 +202,28 @@ class TestPaint(Case):
         # What the document saves is the painting as it is after the undos.
         reopened = self.reopen(obj)
         self.assertSamePainting(painted, document.painting_of(reopened))
+
+    def test_undo_past_the_documents_history_stays_in_step(self):
+        # FreeCAD keeps a limited history: here it loses the first three strokes.
+        self.doc.UndoMode = 1
+        obj = self.box_part()
+        painting = document.painting_of(obj)
+        states = [snapshot(painting)]
+        for k in range(5):
+            document.paint(obj, [[10.0 + 12.0 * k, 20.0, BOX[2]]], 3.0, 1 + k % 3)
+            states.append(snapshot(painting))
+            if k == 2:
+                self.doc.clearUndos()
+        self.assertEqual(len(self.doc.UndoNames), 2)
+        for expected in (4, 3, 2, 1):  # two through FreeCAD, two from the kernel alone
+            self.assertTrue(document.undo(obj))
+            self.assertSamePainting(states[expected], painting)
+        # FreeCAD's redo finds the revision it recorded: the kernel catches up to it.
+        self.assertEqual(len(self.doc.RedoNames), 2)
+        self.assertTrue(document.redo(obj))
+        self.assertSamePainting(states[4], painting)
+        self.doc.redo()
+        self.assertSamePainting(states[5], painting)
 
     def test_the_palette_adds_renames_and_recolours(self):
         obj = self.box_part()
