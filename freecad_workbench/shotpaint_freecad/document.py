@@ -49,6 +49,8 @@ class PaintedPart:
         self.last_split = None    # (CadSplit or MeshSplit, settings) of the last split
         self.load_error = ""
         self.revision = 0         # PaintRevision as the painting last left it
+        self.step_names = set()   # the document's undo steps this part made
+        self.steps_recorded = 0   # Painting.steps_made when the last step was recorded
 
     # FreeCAD 0.20.2 with Python 3.11 calls one pair or the other.
     def __getstate__(self):
@@ -75,6 +77,8 @@ class PaintedPart:
         if diff == 0:
             return  # our own change
         self.revision = obj.PaintRevision
+        if diff < 0:
+            discard_open_stroke(obj)  # not in the document's history: it goes first
         step = self.painting.undo if diff < 0 else self.painting.redo
         done = sum(1 for _ in range(abs(diff)) if step())
         if done:
@@ -93,6 +97,7 @@ class PaintedPart:
                                          "resampled while reading its painting\n")
             self.painting = painting
             self.revision = obj.PaintRevision
+            self.steps_recorded = painting.steps_made
         except (shotpaint.Error, storage.StorageError, ValueError) as e:
             self.load_error = f"the painting of {obj.Label} could not be restored: {e}"
             App.Console.PrintError(f"Shotpaint: {self.load_error}\n")
@@ -361,8 +366,12 @@ def _changed(obj, what="stroke", steps=1, record=True):
     proxy.codes_dirty = True
     doc = obj.Document
     own = record and bool(doc.UndoMode) and not doc.HasPendingTransaction and not doc.Transacting
+    if proxy.painting is not None:
+        proxy.steps_recorded = proxy.painting.steps_made
     if own:
-        doc.openTransaction(f"{TRANSACTION_PREFIX}{what} ({obj.Label})")
+        name = f"{TRANSACTION_PREFIX}{what} ({obj.Label})"
+        proxy.step_names.add(name)  # the label may change; the step keeps its name
+        doc.openTransaction(name)
     proxy.revision = obj.PaintRevision + max(int(steps), 1)
     obj.PaintRevision = proxy.revision
     if own:
@@ -407,7 +416,7 @@ def _next_step(obj, kind):
     doc = obj.Document
     names = (doc.UndoNames if kind == "undo" else doc.RedoNames) if doc.UndoMode else []
     if names:
-        if names[0].startswith(TRANSACTION_PREFIX) and names[0].endswith(f"({obj.Label})"):
+        if names[0] in obj.Proxy.step_names:
             return "document"
         raise PaintedPartError(f"the document's next step to {kind} is \"{names[0]}\", not "
                                f"painting on {obj.Label}: use Edit > {kind.capitalize()}")
@@ -474,13 +483,26 @@ def trim(obj, start, end, line, region, edge_length=0.0):
     return result
 
 
-def replace_painting(obj, codes):
-    """Replaces the whole painting by codes (Painting.to_codes); clears the
-    painting's undo history (FreeCAD's undo does not reach past it)."""
-    resampled = painting_of(obj).from_codes(codes)
-    _changed(obj, record=False)
-    _notify(obj, "replace")
-    return resampled
+def discard_open_stroke(obj):
+    """Close the painting's open stroke and take it back for good, leaving no
+    step (for a stroke whose part is going, or that an undo interrupts)."""
+    painting = getattr(obj.Proxy, "painting", None)
+    if painting is None or not painting.kernel.stroke_open:
+        return
+    made = painting.steps_made
+    painting.end_stroke()
+    if painting.steps_made > made:
+        painting.undo()
+        obj.Proxy.steps_recorded = painting.steps_made
+
+
+def _record_new_steps(obj, what):
+    """Record as one document step the kernel steps made since the last one
+    (a stylus session's finished strokes)."""
+    proxy = obj.Proxy
+    new = proxy.painting.steps_made - proxy.steps_recorded
+    if new > 0:
+        _changed(obj, what, steps=new)
 
 
 class _SaveObserver:
@@ -508,7 +530,7 @@ def start_haptics(obj, device="sim", **options):
     options.setdefault("radius", float(getattr(obj.Radius, "Value", obj.Radius)))
     options.setdefault("material", max(1, int(obj.ActiveMaterial)))
     session = shotpaint.HapticSession(painting, device=device, **options)
-    obj.Proxy.haptic_undo_base = painting.undo_count
+    obj.Proxy.steps_recorded = painting.steps_made
     return session
 
 
@@ -519,15 +541,28 @@ def haptic_step(obj, session):
     if painted:
         obj.Proxy.codes_dirty = True
         _notify(obj, "sample")
+    # Each finished stroke is a step of the document's history at once, so
+    # that an undo in the middle of the session finds the two in step.
+    _record_new_steps(obj, "stylus stroke")
     return painted
 
 
 def stop_haptics(obj, session):
     """Stop the session's loops; returns its report."""
     report = session.stop()
-    if report.get("samples_painted"):
-        # The session's strokes are one step of the document's history.
-        strokes = painting_of(obj).undo_count - getattr(obj.Proxy, "haptic_undo_base", 0)
-        _changed(obj, "stylus session", steps=strokes)
+    _record_new_steps(obj, "stylus stroke")  # the last one, closed by the stop
     _notify(obj, "stroke")
+    return report
+
+
+def abandon_haptics(obj, session):
+    """Stop the session of a part that is going: what it painted since the
+    last recorded step is taken back, not recorded. Returns the report."""
+    report = session.stop()
+    proxy = obj.Proxy
+    painting = getattr(proxy, "painting", None)
+    if painting is not None:
+        for _ in range(painting.steps_made - proxy.steps_recorded):
+            painting.undo()
+        proxy.steps_recorded = painting.steps_made
     return report

@@ -443,12 +443,10 @@ class PaintTool:
         document.end_stroke(self.obj)
 
     def _drop_stroke(self):
-        """Close the kernel's stroke without recording it (the part is going)."""
+        """Take the open stroke back for good (its part is going)."""
         self.dragging = False
         try:
-            painting = self.obj.Proxy.painting
-            if painting is not None and painting.kernel.stroke_open:
-                painting.end_stroke()
+            document.discard_open_stroke(self.obj)
         except Exception:
             pass
 

@@ -59,7 +59,10 @@ class StylusTool(gui_paint_tool.PaintTool):
     def stop(self, abandoned=False):
         self._timer.stop()
         if self.report is None and abandoned:
-            self.report = self.session.stop()  # forces to zero; the part is going
+            try:  # forces to zero; the part is going, and what it was given with it
+                self.report = document.abandon_haptics(self.obj, self.session)
+            except Exception:
+                self.report = self.session.stop()
         if self.report is None:
             self.report = document.stop_haptics(self.obj, self.session)
             r = self.report

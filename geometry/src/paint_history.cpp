@@ -15,6 +15,7 @@ bool PaintHistory::commit_step() {
   recording_ = {};
   if (steps_.size() > max_steps_) steps_.pop_front();
   cursor_ = steps_.size();
+  ++committed_;
   return true;
 }
 

@@ -17,6 +17,9 @@ PaintLoop::PaintLoop(PaintedMesh& mesh, const PaintLoopOptions& options)
 }
 
 bool PaintLoop::apply(const ContactEvent& e) {
+  // An undo on the painting's own thread closes (and takes back) the stroke
+  // under way: painting goes on as a new stroke.
+  if (stroke_open_ && !mesh_.stroke_open()) stroke_open_ = false;
   const bool pressed = options_.paint_buttons == 0 || (e.buttons & options_.paint_buttons) != 0;
   if (!(e.contact && pressed)) {
     if (stroke_open_) {

@@ -74,6 +74,12 @@ class Painting:
     def redo_count(self):
         return self._mesh.redo_count
 
+    @property
+    def steps_made(self):
+        """Undo steps ever made (strokes and edits that changed something); goes
+        on counting past the history's 500, and undo takes nothing from it."""
+        return self._mesh.steps_made
+
     def paint(self, points, radius, material):
         """Paint one stroke through ``points`` (an (k, 3) array, or one point).
 

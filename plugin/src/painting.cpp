@@ -167,6 +167,7 @@ void bind_painting(py::module_& m) {
       .def_property_readonly("leaf_count", [](const PaintedMesh& p) { return p.forest().leaf_count(); })
       .def_property_readonly("undo_count", [](const PaintedMesh& p) { return p.history().undo_count(); })
       .def_property_readonly("redo_count", [](const PaintedMesh& p) { return p.history().redo_count(); })
+      .def_property_readonly("steps_made", [](const PaintedMesh& p) { return p.history().committed_count(); })
       .def_property_readonly("stroke_open", &PaintedMesh::stroke_open)
       .def_property_readonly("memory_bytes", &PaintedMesh::memory_bytes)
       .def("paint_stroke", [](PaintedMesh& p, const PointArray& points, const PointArray& radii,

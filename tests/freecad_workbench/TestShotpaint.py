@@ -225,6 +225,29 @@ class TestPaint(Case):
         self.doc.redo()
         self.assertSamePainting(states[5], painting)
 
+    def test_an_undo_mid_stroke_or_after_a_rename_stays_in_step(self):
+        self.doc.UndoMode = 1
+        obj = self.box_part()
+        painting = document.painting_of(obj)
+        blank = snapshot(painting)
+        document.paint(obj, DAB, 6.0, 1)
+        painted = snapshot(painting)
+        obj.Label = "Lid"  # the step keeps the name it was made with
+        self.assertTrue(document.can_step(obj, "undo"))
+        self.assertTrue(document.undo(obj))
+        self.assertSamePainting(blank, painting)
+        self.assertTrue(document.redo(obj))
+        self.assertSamePainting(painted, painting)
+        # Edit > Undo with a stroke under way: the unfinished stroke goes, then the step.
+        document.begin_stroke(obj)
+        for x in np.linspace(10.0, 30.0, 10):
+            document.add_sample(obj, (x, 10.0, BOX[2]), 3.0, 2)
+        self.doc.undo()
+        self.assertFalse(painting.kernel.stroke_open)
+        self.assertSamePainting(blank, painting)
+        self.doc.redo()
+        self.assertSamePainting(painted, painting)  # without the unfinished stroke
+
     def test_the_palette_adds_renames_and_recolours(self):
         obj = self.box_part()
         added = palette.add_material(obj, name="TPE grip", color="#2060C0")

@@ -69,6 +69,26 @@ TEST(PaintHistory, NewStrokeAfterUndoDropsTheRedoSide) {
   EXPECT_EQ(mesh.history().redo_count(), 0u);
 }
 
+TEST(PaintHistory, CommittedStepsAreCountedPastTheLimit) {
+  const TriangleMesh base = test::sphere(1);
+  BrushOptions options;
+  options.undo_steps = 3;
+  PaintedMesh mesh(base, options);
+  std::mt19937 rng(5);
+  for (long k = 0; k < 5; ++k) {
+    Stroke s = random_stroke(base, rng, k);
+    for (auto& x : s.samples) x.material = static_cast<Material>(1 + k % 4);
+    mesh.paint_stroke(s);
+  }
+  EXPECT_EQ(mesh.history().undo_count(), 3u);
+  EXPECT_EQ(mesh.history().committed_count(), 5u);
+  ASSERT_TRUE(mesh.undo());
+  EXPECT_EQ(mesh.history().committed_count(), 5u);  // undo takes nothing from the count
+  mesh.begin_stroke();
+  EXPECT_FALSE(mesh.end_stroke());  // a stroke that changed nothing is no step
+  EXPECT_EQ(mesh.history().committed_count(), 5u);
+}
+
 // A step stores the edits of one stroke, not a copy of the mesh.
 TEST(PaintHistory, StepsAreDeltasNotCopies) {
   PaintedMesh mesh(test::flat_grid(200, 200.0));  // 80,000 triangles

@@ -61,6 +61,37 @@ TEST(PaintLoop, PaintsWhileTouchingWithTheButtonHeld) {
   EXPECT_EQ(mesh.history().undo_count(), 2u);  // a stroke is one undo step
 }
 
+TEST(PaintLoop, AnUndoInTheMiddleOfAStrokeStartsANewOne) {
+  PaintedMesh mesh(test::flat_grid(40, 4.0));
+  PaintLoopOptions o;
+  o.radius = 0.2;
+  PaintLoop loop(mesh, o);
+  const std::vector<ContactEvent> ticks = two_strokes();
+  for (int k = 0; k < 50; ++k) loop.apply(ticks[k]);
+  ASSERT_TRUE(mesh.stroke_open());
+  ASSERT_TRUE(mesh.undo());  // as FreeCAD's Edit > Undo does, from the same thread
+  EXPECT_FALSE(mesh.stroke_open());
+  std::size_t painted = 0;
+  for (int k = 50; k < 100; ++k) painted += loop.apply(ticks[k]) ? 1 : 0;
+  loop.finish();
+  EXPECT_GT(painted, 5u);
+  EXPECT_EQ(loop.strokes(), 2u);
+  EXPECT_EQ(mesh.history().undo_count(), 1u);  // the first half went with the undo
+  // What is painted is the second half only (the tool went from x = 0.875 to
+  // 1.24): nothing is left where the first half began, about x = 0.5.
+  const SubdivisionForest& forest = mesh.forest();
+  double first_half = 0.0, second_half = 0.0;
+  for (NodeId root = 0; root < forest.base_triangle_count(); ++root) {
+    forest.for_each_leaf(root, [&](NodeId id) {
+      if (forest.node(id).material != 1) return;
+      const auto c = forest.corners(id);
+      ((c[0] + c[1] + c[2]).x() / 3.0 < 0.65 ? first_half : second_half) += forest.area(id);
+    });
+  }
+  EXPECT_EQ(first_half, 0.0);
+  EXPECT_GT(second_half, 0.3 * 0.36);
+}
+
 TEST(PaintLoop, AReplayedSessionPaintsExactlyWhatTheLiveLoopPainted) {
   PaintedMesh live(test::flat_grid(40, 4.0));
   PaintLoopOptions o;

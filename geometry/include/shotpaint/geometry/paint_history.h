@@ -34,6 +34,9 @@ class PaintHistory {
   void drop_redo() { steps_.erase(steps_.begin() + static_cast<long>(cursor_), steps_.end()); }
   bool redo(SubdivisionForest& forest);
   std::size_t undo_count() const { return cursor_; }
+  // Steps ever kept by commit_step: goes on counting when the oldest are
+  // dropped, so a caller can tell how many steps some work made.
+  std::size_t committed_count() const { return committed_; }
   std::size_t redo_count() const { return steps_.size() - cursor_; }
   std::size_t memory_bytes() const;
 
@@ -41,6 +44,7 @@ class PaintHistory {
   std::size_t max_steps_;
   std::deque<EditLog> steps_;
   std::size_t cursor_ = 0;  // steps_[0, cursor_) can be undone
+  std::size_t committed_ = 0;
   EditLog recording_;
 };
 
