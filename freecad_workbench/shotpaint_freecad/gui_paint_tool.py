@@ -24,7 +24,7 @@ from PySide2 import QtCore, QtWidgets
 from . import document
 
 WHEEL_STEP = 1.1          # radius factor per wheel notch
-OCCLUSION_SLACK = 1e-3    # of the diagonal: an object nearer than the part by less hides nothing
+OCCLUSION_SLACK = 5e-3    # of the diagonal: an object nearer than the part by less hides nothing
 OCCLUSION_DEFLECTION = 2e-3  # of the diagonal: how finely other shapes are meshed for it
 RADIUS_LIMITS = (0.001, 0.5)  # fraction of the part's diagonal
 
@@ -48,6 +48,14 @@ def stop_active_tool(abandoned=False):
     if _active is not None:
         tool, _active = _active, None
         tool.stop(abandoned=abandoned)
+
+
+def _shown(obj):
+    """Whether obj is drawn: visible, and so is every App::Part holding it."""
+    if obj.ViewObject is None or not obj.ViewObject.Visibility:
+        return False
+    return all(p.ViewObject is None or p.ViewObject.Visibility
+               for p in obj.InListRecursive if p.isDerivedFrom("App::Part"))
 
 
 class _DocumentWatch:
@@ -340,28 +348,36 @@ class PaintTool:
                                          f"cannot be taken into account: {exc}\n")
 
     def _build_occluders(self):
+        source = getattr(self.obj, "Source", None)
+        own = {self.obj.Name} | ({source.Name} if source is not None else set())
+        for prop in ("BoundaryGroup", "RepaintGroup", "BodyGroup"):  # results lying on the part
+            group = getattr(self.obj, prop, None)
+            if group is not None:
+                own.update(o.Name for o in group.Group)
         items = []
         for o in self.obj.Document.Objects:
-            if o is self.obj or o is getattr(self.obj, "Source", None) or o.ViewObject is None \
-                    or not o.ViewObject.Visibility:
+            if o.Name in own or not _shown(o):
                 continue
             if o.isDerivedFrom("Mesh::Feature") and o.Mesh.CountFacets:
                 items.append((o, "mesh"))
             elif o.isDerivedFrom("Part::Feature") and not o.Shape.isNull() and o.Shape.Faces:
                 items.append((o, "shape"))
-        key = tuple((o.Name, kind, o.Placement.toMatrix().A, o.Mesh.CountFacets if kind == "mesh"
-                     else o.Shape.hashCode()) for o, kind in items)
+        key = tuple((o.Name, kind, o.getGlobalPlacement().toMatrix().A,
+                     o.Mesh.CountFacets if kind == "mesh" else o.Shape.hashCode())
+                    for o, kind in items)
         if key == self._occluders[0]:
             return
         points, triangles, offset = [], [], 0
         for o, kind in items:
             if kind == "mesh":
-                p, t = o.Mesh.Topology  # placed
+                p, t = o.Mesh.Topology  # with the object's own placement
             else:
                 p, t = o.Shape.tessellate(OCCLUSION_DEFLECTION * self.painting_diagonal)
             if not t:
                 continue
-            points.append(np.array([tuple(v) for v in p], dtype=np.float64))
+            # A container's placement (an App::Part's) moves what it holds too.
+            outer = o.getGlobalPlacement().multiply(o.Placement.inverse())
+            points.append(np.array([tuple(outer.multVec(v)) for v in p], dtype=np.float64))
             triangles.append(np.asarray(t, dtype=np.int64) + offset)
             offset += len(p)
         picker = ParallelRayPicker(np.vstack(points), np.vstack(triangles)) if points else None

@@ -505,19 +505,28 @@ class TestShotpaintGui(unittest.TestCase):
         settle(0.2)
         left = QtCore.Qt.LeftButton
         strokes = painting.undo_count
-        for shown, paints in ((True, False), (False, True)):
-            box.ViewObject.Visibility = shown
+        container = self.doc.addObject("App::Part", "Holder")
+        for shown, paints in ((True, False), (False, True), ("in a hidden App::Part", True)):
+            if shown == "in a hidden App::Part":  # drawn nowhere, though itself visible
+                container.addObject(box)
+                container.ViewObject.Visibility = False
+                shown = box.ViewObject.Visibility = True
+            else:
+                box.ViewObject.Visibility = shown
             # Two clicks in a row on one spot would make a double click.
             settle(QtWidgets.QApplication.doubleClickInterval() / 1000.0 + 0.1)
             QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonPress, px[0], px[1], left))
             settle(0.1)
-            self.assertEqual(tool.dragging, paints, f"box shown: {shown}")
+            self.assertEqual(tool.dragging, paints, f"box shown: {shown}, container: {box.InList}")
             QtWidgets.QApplication.postEvent(self.widget, mouse(self.widget, QtCore.QEvent.MouseButtonRelease, px[0], px[1], QtCore.Qt.NoButton))
             settle(0.1)
             self.assertEqual(self._hover(tool, *px) is not None, paints, f"box shown: {shown}")
-        self.assertEqual(painting.undo_count, strokes + 1)  # the stroke where the box was not
+        # The two dabs where the box was not drawn: the second, on the first, changed nothing.
+        self.assertEqual(painting.undo_count, strokes + 1)
         self.document.undo(self.part)
+        container.removeObject(box)
         self.doc.removeObject(box.Name)
+        self.doc.removeObject(container.Name)
         Gui.Selection.clearSelection()
 
     @staticmethod
