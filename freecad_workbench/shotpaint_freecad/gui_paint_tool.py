@@ -441,7 +441,7 @@ class PaintTool:
                 event.getState() == coin.SoButtonEvent.DOWN:
             event_cb.setHandled()
             # Removing callbacks from inside one is unsafe: leave the callback first.
-            QtCore.QTimer.singleShot(0, _close_from_escape)
+            QtCore.QTimer.singleShot(0, self._escape)
 
     # -- painting -----------------------------------------------------------
     def _press(self, point):
@@ -465,6 +465,10 @@ class PaintTool:
             document.discard_open_stroke(self.obj)
         except Exception:
             pass
+
+    def _escape(self):
+        """Esc: the tool ends, and its panel closes."""
+        _close_from_escape()
 
     def _fail(self, exc):
         FreeCAD.Console.PrintError(f"Shotpaint: {self.action} failed: {exc}\n")

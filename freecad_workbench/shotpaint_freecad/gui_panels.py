@@ -248,7 +248,8 @@ class BoundariesPanel(_Panel):
             self._stop_trim()
             return
         self.tool = gui_trim_tool.start_trim(self.obj, region=self._region_id(),
-                                             on_result=self._trimmed, on_error=self._trim_failed)
+                                             on_result=self._trimmed, on_error=self._trim_failed,
+                                             on_stopped=self._stop_trim)
         self.status.setText("Press on the region's boundary, drag the new course, release on "
                             "the same boundary. Esc or the button ends.")
 

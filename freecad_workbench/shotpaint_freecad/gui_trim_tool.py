@@ -29,8 +29,9 @@ class TrimTool(gui_paint_tool.PaintTool):
     greeting = ("press on a boundary of the region, drag its new course and release on the "
                 "same boundary; Esc ends.")
 
-    def __init__(self, obj, region=None, on_result=None, on_error=None):
+    def __init__(self, obj, region=None, on_result=None, on_error=None, on_stopped=None):
         super().__init__(obj)
+        self.on_stopped = on_stopped  # called when Esc ends the tool
         self.region = int(obj.ActiveMaterial if region is None else region)
         self.on_result = on_result  # called with the kernel's dict after each trim
         self.on_error = on_error    # called with the exception when a trim is refused
@@ -51,9 +52,11 @@ class TrimTool(gui_paint_tool.PaintTool):
                             "is not a region")
         self.dragging = True
         self.line = [np.asarray(point, dtype=float)]
+        self.last = self.line[0]
 
     def _paint_at(self, point):
         p = np.asarray(point, dtype=float)
+        self.last = p
         if np.linalg.norm(p - self.line[-1]) >= STEP_FRACTION * self.painting_diagonal:
             self.line.append(p)
             self.vp.line.show(self.line, LINE_RGB)
@@ -62,6 +65,8 @@ class TrimTool(gui_paint_tool.PaintTool):
     def _end_stroke(self):
         self.dragging = False
         line, self.line = self.line, []
+        if line and np.any(self.last != line[-1]):
+            line.append(self.last)  # the line ends where the button was let go
         self.vp.line.hide()
         if len(line) < 2:
             FreeCAD.Console.PrintWarning("Shotpaint: drag from the boundary to the boundary to "
@@ -75,6 +80,13 @@ class TrimTool(gui_paint_tool.PaintTool):
             f"{result['stretch_length']:.4g} of boundary replaced\n")
         if self.on_result is not None:
             self.on_result(result)
+
+    def _escape(self):
+        """Esc ends the trim only; the boundaries panel stays open."""
+        if gui_paint_tool.active_tool() is self:
+            gui_paint_tool.stop_active_tool()
+        if self.on_stopped is not None:
+            self.on_stopped()
 
     def _fail(self, exc):
         self.line = []
@@ -93,10 +105,11 @@ class TrimTool(gui_paint_tool.PaintTool):
             pass  # the view provider may be gone with its part
 
 
-def start_trim(obj, region=None, on_result=None, on_error=None):
+def start_trim(obj, region=None, on_result=None, on_error=None, on_stopped=None):
     """Start the trim tool on obj (ends any tool already running)."""
     gui_paint_tool.stop_active_tool()
-    tool = TrimTool(obj, region=region, on_result=on_result, on_error=on_error)
+    tool = TrimTool(obj, region=region, on_result=on_result, on_error=on_error,
+                    on_stopped=on_stopped)
     tool.start()
     gui_paint_tool.set_active_tool(tool)
     return tool

@@ -656,8 +656,13 @@ class TestShotpaintGui(unittest.TestCase):
         corners = np.array([(p.x, p.y, p.z) for p in meshes[3].Mesh.Points])
         self.assertLess(np.linalg.norm(corners - centre, axis=1).max(), 1.02 * radius)
         self.assertTrue(0.9 < meshes[3].Mesh.Area / before < 1.15, meshes[3].Mesh.Area / before)
-        panel.trim_button.setChecked(False)
+        # Esc ends the trim and leaves the boundaries panel open.
+        self.widget.setFocus()
+        QtWidgets.QApplication.postEvent(self.widget, QtGui.QKeyEvent(QtCore.QEvent.KeyPress, QtCore.Qt.Key_Escape, QtCore.Qt.NoModifier))
+        settle(0.3)
         self.assertIsNone(self.tool_module.active_tool())
+        self.assertFalse(panel.trim_button.isChecked())
+        self.assertIsNotNone(Gui.Control.activeDialog())
         Gui.Control.closeDialog()
         self.document.undo(self.part)  # the dab
         settle(0.1)
