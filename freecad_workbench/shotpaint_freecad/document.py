@@ -78,7 +78,7 @@ class PaintedPart:
             return  # our own change
         self.revision = obj.PaintRevision
         if diff < 0:
-            discard_open_stroke(obj)  # not in the document's history: it goes first
+            take_back_unrecorded(obj)  # not in the document's history: it goes first
         step = self.painting.undo if diff < 0 else self.painting.redo
         done = sum(1 for _ in range(abs(diff)) if step())
         if done:
@@ -355,28 +355,40 @@ def _notify(obj, kind):
             App.Console.PrintError(f"Shotpaint: a {kind} listener failed: {e}\n")
 
 
-def _changed(obj, what="stroke", steps=1, record=True):
-    """Marks the painting changed (codes stale, document modified). Where the
-    document keeps an undo history, the change goes into it as one step,
-    "Shotpaint: <what> (<label>)", which moves PaintRevision on by `steps`
-    (the kernel's undo steps it made): FreeCAD's Edit > Undo and Redo then
-    reach the painting through PaintedPart.onChanged, in order with the
-    document's other changes."""
+def _move_revision(obj, delta):
+    """PaintRevision on (or back) by delta, as this part's own change (onChanged
+    leaves it alone)."""
     proxy = obj.Proxy
-    proxy.codes_dirty = True
+    proxy.revision = obj.PaintRevision + delta
+    obj.PaintRevision = proxy.revision
+    obj.purgeTouched()
+
+
+def _changed(obj, what="stroke", record=True):
+    """Marks the painting changed (codes stale) and records the kernel steps
+    made since the last record (Painting.steps_made). Where the document keeps
+    an undo history they go into it as one step, "Shotpaint: <what> (<label>)",
+    which moves PaintRevision on by their number: FreeCAD's Edit > Undo and
+    Redo then reach the painting through PaintedPart.onChanged, in order with
+    the document's other changes. Work that made no kernel step records
+    nothing."""
+    proxy = obj.Proxy
+    painting = proxy.painting
+    steps = painting.steps_made - proxy.steps_recorded
+    proxy.steps_recorded = painting.steps_made
+    if steps > 0 or not record:
+        proxy.codes_dirty = True
+    if steps <= 0 or not record:
+        return
     doc = obj.Document
-    own = record and bool(doc.UndoMode) and not doc.HasPendingTransaction and not doc.Transacting
-    if proxy.painting is not None:
-        proxy.steps_recorded = proxy.painting.steps_made
+    own = bool(doc.UndoMode) and not doc.HasPendingTransaction and not doc.Transacting
     if own:
         name = f"{TRANSACTION_PREFIX}{what} ({obj.Label})"
         proxy.step_names.add(name)  # the label may change; the step keeps its name
         doc.openTransaction(name)
-    proxy.revision = obj.PaintRevision + max(int(steps), 1)
-    obj.PaintRevision = proxy.revision
+    _move_revision(obj, steps)
     if own:
         doc.commitTransaction()
-    obj.purgeTouched()
 
 
 def begin_stroke(obj):
@@ -391,8 +403,7 @@ def add_sample(obj, point, radius, material):
 
 def end_stroke(obj):
     changed = painting_of(obj).end_stroke()
-    if changed:
-        _changed(obj, "stroke")
+    _changed(obj, "stroke")
     _notify(obj, "stroke")
     return changed
 
@@ -400,8 +411,7 @@ def end_stroke(obj):
 def paint(obj, points, radius, material):
     """One whole stroke through points; the kernel's result dict."""
     result = painting_of(obj).paint(points, radius, material)
-    if result.get("contact", True):
-        _changed(obj, "stroke")
+    _changed(obj, "stroke")
     _notify(obj, "stroke")
     return result
 
@@ -444,14 +454,11 @@ def _history(obj, kind):
     painting = painting_of(obj)
     done = painting.undo() if kind == "undo" else painting.redo()
     if done:
-        proxy = obj.Proxy
-        proxy.codes_dirty = True
+        obj.Proxy.codes_dirty = True
         # Back a step on undo, on one on redo, as the document's history would
         # put it: a history that resumes later (FreeCAD's, past its limit)
         # finds the revision it recorded.
-        proxy.revision = obj.PaintRevision + (-1 if kind == "undo" else 1)
-        obj.PaintRevision = proxy.revision
-        obj.purgeTouched()
+        _move_revision(obj, -1 if kind == "undo" else 1)
         _notify(obj, kind)
     return done
 
@@ -467,8 +474,8 @@ def redo(obj):
 def filter_corners(obj, threshold_degrees=135.0):
     """The kernel's sharp-corner filter (one undo step)."""
     result = painting_of(obj).filter_corners(threshold_degrees)
-    if result["changed"]:  # else the kernel made no undo step either
-        _changed(obj, "corner filter")
+    _changed(obj, "corner filter")
+    if result["changed"]:
         _notify(obj, "replace")
     return result
 
@@ -477,32 +484,24 @@ def trim(obj, start, end, line, region, edge_length=0.0):
     """Moves the stretch of region's boundary between start and end onto the
     drawn line (Painting.trim; one undo step). Returns the kernel's dict."""
     result = painting_of(obj).trim(start, end, line, region, edge_length)
-    if result["changed"]:
-        _changed(obj, "trim")
+    _changed(obj, "trim")
     _notify(obj, "stroke")
     return result
 
 
-def discard_open_stroke(obj):
-    """Close the painting's open stroke and take it back for good, leaving no
-    step (for a stroke whose part is going, or that an undo interrupts)."""
-    painting = getattr(obj.Proxy, "painting", None)
-    if painting is None or not painting.kernel.stroke_open:
-        return
-    made = painting.steps_made
-    painting.end_stroke()
-    if painting.steps_made > made:
-        painting.undo()
-        obj.Proxy.steps_recorded = painting.steps_made
-
-
-def _record_new_steps(obj, what):
-    """Record as one document step the kernel steps made since the last one
-    (a stylus session's finished strokes)."""
+def take_back_unrecorded(obj):
+    """Close the painting's open stroke and take back for good every kernel
+    step not recorded in the document's history (a stroke an undo interrupts,
+    or the work of a tool whose part is going)."""
     proxy = obj.Proxy
-    new = proxy.painting.steps_made - proxy.steps_recorded
-    if new > 0:
-        _changed(obj, what, steps=new)
+    painting = getattr(proxy, "painting", None)
+    if painting is None:
+        return
+    if painting.kernel.stroke_open:
+        painting.end_stroke()
+    for _ in range(painting.steps_made - proxy.steps_recorded):
+        painting.undo()
+    proxy.steps_recorded = painting.steps_made
 
 
 class _SaveObserver:
@@ -529,9 +528,7 @@ def start_haptics(obj, device="sim", **options):
     painting = painting_of(obj)
     options.setdefault("radius", float(getattr(obj.Radius, "Value", obj.Radius)))
     options.setdefault("material", max(1, int(obj.ActiveMaterial)))
-    session = shotpaint.HapticSession(painting, device=device, **options)
-    obj.Proxy.steps_recorded = painting.steps_made
-    return session
+    return shotpaint.HapticSession(painting, device=device, **options)
 
 
 def haptic_step(obj, session):
@@ -543,14 +540,14 @@ def haptic_step(obj, session):
         _notify(obj, "sample")
     # Each finished stroke is a step of the document's history at once, so
     # that an undo in the middle of the session finds the two in step.
-    _record_new_steps(obj, "stylus stroke")
+    _changed(obj, "stylus stroke")
     return painted
 
 
 def stop_haptics(obj, session):
     """Stop the session's loops; returns its report."""
     report = session.stop()
-    _record_new_steps(obj, "stylus stroke")  # the last one, closed by the stop
+    _changed(obj, "stylus stroke")  # the last one, closed by the stop
     _notify(obj, "stroke")
     return report
 
@@ -559,10 +556,5 @@ def abandon_haptics(obj, session):
     """Stop the session of a part that is going: what it painted since the
     last recorded step is taken back, not recorded. Returns the report."""
     report = session.stop()
-    proxy = obj.Proxy
-    painting = getattr(proxy, "painting", None)
-    if painting is not None:
-        for _ in range(painting.steps_made - proxy.steps_recorded):
-            painting.undo()
-        proxy.steps_recorded = painting.steps_made
+    take_back_unrecorded(obj)
     return report

@@ -462,7 +462,7 @@ class PaintTool:
         """Take the open stroke back for good (its part is going)."""
         self.dragging = False
         try:
-            document.discard_open_stroke(self.obj)
+            document.take_back_unrecorded(self.obj)
         except Exception:
             pass
 

@@ -66,6 +66,13 @@ class _Panel:
             report_error(f"{what.rstrip('.').lower()} failed", exc)
             self.status.setText(str(exc))
 
+    def _history_row(self, undo_text, redo_text):
+        """Undo and redo buttons for the part's painting."""
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self._button(undo_text, lambda: document.undo(self.obj)))
+        row.addWidget(self._button(redo_text, lambda: document.redo(self.obj)))
+        return row
+
     @staticmethod
     def _spin(lo, hi, value, decimals=3, suffix=""):
         box = QtWidgets.QDoubleSpinBox()
@@ -103,10 +110,7 @@ class PaintPanel(_Panel):
         self.eraser.toggled.connect(self._eraser_changed)
         form.addRow(self.eraser)
         self.layout.addLayout(form)
-        row = QtWidgets.QHBoxLayout()
-        row.addWidget(self._button("Undo stroke", lambda: document.undo(self.obj)))
-        row.addWidget(self._button("Redo stroke", lambda: document.redo(self.obj)))
-        self.layout.addLayout(row)
+        self.layout.addLayout(self._history_row("Undo stroke", "Redo stroke"))
         self.layout.addWidget(self.status)
         self.tool = None
         self._fill_palette()
@@ -210,14 +214,12 @@ class BoundariesPanel(_Panel):
                                     "the part, release on the same boundary")
         self.trim_button.toggled.connect(lambda on: self._guarded("Trim", lambda: self._trim(on)))
         box.addRow(self.trim_button)
-        row = QtWidgets.QHBoxLayout()
-        row.addWidget(self._button("Undo", lambda: document.undo(self.obj)))
-        row.addWidget(self._button("Redo", lambda: document.redo(self.obj)))
-        box.addRow(row)
+        box.addRow(self._history_row("Undo", "Redo"))
         self.layout.addWidget(trim)
         self.layout.addWidget(self.status)
         self.tool = None
         self._fill_regions()
+        self.region.currentIndexChanged.connect(self._region_changed)
 
     def closed(self):
         self._stop_trim()
@@ -232,7 +234,6 @@ class BoundariesPanel(_Panel):
             self.region.addItem(QtGui.QIcon(swatch), f"{m['id']}: {m['name']}", m["id"])
             if m["id"] == self.obj.ActiveMaterial:
                 self.region.setCurrentIndex(self.region.count() - 1)
-        self.region.currentIndexChanged.connect(self._region_changed)
 
     def _region_id(self):
         data = self.region.currentData()

@@ -52,21 +52,22 @@ class TrimTool(gui_paint_tool.PaintTool):
                             "is not a region")
         self.dragging = True
         self.line = [np.asarray(point, dtype=float)]
-        self.last = self.line[0]
 
     def _paint_at(self, point):
+        # The line's last point follows the cursor (so the line ends where the
+        # button is let go); a new point is kept once it is far enough on.
         p = np.asarray(point, dtype=float)
-        self.last = p
-        if np.linalg.norm(p - self.line[-1]) >= STEP_FRACTION * self.painting_diagonal:
+        if len(self.line) < 2 or np.linalg.norm(self.line[-2] - self.line[-1]) >= \
+                STEP_FRACTION * self.painting_diagonal:
             self.line.append(p)
-            self.vp.line.show(self.line, LINE_RGB)
+        else:
+            self.line[-1] = p
+        self.vp.line.show(self.line, LINE_RGB)
         self.samples.append(point)
 
     def _end_stroke(self):
         self.dragging = False
         line, self.line = self.line, []
-        if line and np.any(self.last != line[-1]):
-            line.append(self.last)  # the line ends where the button was let go
         self.vp.line.hide()
         if len(line) < 2:
             FreeCAD.Console.PrintWarning("Shotpaint: drag from the boundary to the boundary to "
