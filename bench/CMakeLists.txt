@@ -10,7 +10,7 @@ add_executable(paint_bench
   memory_bench.cpp
   stroke_sample_bench.cpp
 )
-target_link_libraries(paint_bench PRIVATE shotpaint_geometry benchmark::benchmark_main)
+target_link_libraries(paint_bench PRIVATE shotpaint_geometry shotpaint_io benchmark::benchmark_main)
 target_compile_definitions(paint_bench PRIVATE
   SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
   SHOTPAINT_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -22,26 +22,25 @@ add_executable(boundary_bench
   bench_meshes.cpp
   boundary_bench.cpp
 )
-target_link_libraries(boundary_bench PRIVATE shotpaint_geometry benchmark::benchmark_main)
+target_link_libraries(boundary_bench PRIVATE shotpaint_geometry shotpaint_io benchmark::benchmark_main)
 target_compile_definitions(boundary_bench PRIVATE SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}")
 
-# The CAD split (export/brep) step by step on three parts: the generated
+# The CAD split (export/cad) step by step on three parts: the generated
 # toothbrush and two of occt-misc's STEP files (see split_cases.cpp and
 # docs/split_benchmarks.md). split_case writes what bench/split_vs_freecad.py
 # needs to run the same split with `shotpaint split` and with FreeCAD.
-if(TARGET shotpaint_brep)
+if(TARGET shotpaint_cad)
   set(SHOTPAINT_OCCT_DATA "/usr/share/opencascade/data" CACHE PATH "occt-misc's sample CAD files")
   add_library(shotpaint_split_cases STATIC split_cases.cpp)
-  target_link_libraries(shotpaint_split_cases PUBLIC shotpaint_brep shotpaint_bodies)
+  target_link_libraries(shotpaint_split_cases PUBLIC shotpaint_cad shotpaint_samples)
   target_compile_definitions(shotpaint_split_cases PRIVATE SHOTPAINT_OCCT_DATA="${SHOTPAINT_OCCT_DATA}")
 
   add_executable(split_bench split_bench.cpp)
-  target_link_libraries(split_bench PRIVATE shotpaint_split_cases shotpaint_brep shotpaint_bodies
-    benchmark::benchmark_main)
+  target_link_libraries(split_bench PRIVATE shotpaint_split_cases benchmark::benchmark_main)
   target_compile_definitions(split_bench PRIVATE SHOTPAINT_BENCH_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 
   add_executable(split_case split_case.cpp)
-  target_link_libraries(split_case PRIVATE shotpaint_split_cases shotpaint_curve_files
+  target_link_libraries(split_case PRIVATE shotpaint_split_cases shotpaint_formats shotpaint_io
     nlohmann_json::nlohmann_json)
 endif()
 
@@ -51,5 +50,5 @@ add_executable(haptics_bench
   bench_meshes.cpp
   haptics_bench.cpp
 )
-target_link_libraries(haptics_bench PRIVATE shotpaint_haptics benchmark::benchmark_main)
+target_link_libraries(haptics_bench PRIVATE shotpaint_haptics shotpaint_io benchmark::benchmark_main)
 target_compile_definitions(haptics_bench PRIVATE SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}")

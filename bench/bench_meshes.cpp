@@ -5,7 +5,7 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "shotpaint/geometry/mesh_io.h"
+#include "shotpaint/geometry/io/mesh_io.h"
 
 namespace shotpaint::bench {
 namespace {

@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint::bench {

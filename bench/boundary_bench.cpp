@@ -11,13 +11,13 @@
 #include <vector>
 
 #include "bench_meshes.h"
-#include "shotpaint/geometry/boundary_curves.h"
-#include "shotpaint/geometry/boundary_trace.h"
-#include "shotpaint/geometry/corner_filter.h"
-#include "shotpaint/geometry/curve_repaint.h"
+#include "shotpaint/geometry/boundary/boundary_curves.h"
+#include "shotpaint/geometry/boundary/boundary_trace.h"
+#include "shotpaint/geometry/boundary/corner_filter.h"
+#include "shotpaint/geometry/boundary/curve_repaint.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 namespace {

@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "bench_meshes.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 namespace {

@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "bench_meshes.h"
-#include "shotpaint/geometry/mesh_io.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/io/mesh_io.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 namespace {

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "bench_meshes.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 namespace {

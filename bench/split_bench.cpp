@@ -1,7 +1,8 @@
 // Each step of `shotpaint split` on its own, on three CAD parts (the
 // generated toothbrush and two of occt-misc's STEP files, see
 // split_cases.cpp for the paintings): read, tessellate, paint, filter +
-// trace + smooth, split (skin and cut), check, write STEP. Every benchmark
+// trace + smooth (smooth_painting_boundaries, as `shotpaint split` runs it),
+// split (skin and cut), check, write STEP. Every benchmark
 // uses manual time around its step only; what it needs from earlier steps is
 // made once per process (or per iteration, untimed, when the step changes
 // it). The split benchmarks leave the checks out (the CheckSkin/CheckCut
@@ -19,8 +20,9 @@
 #include <utility>
 #include <vector>
 
-#include "bodies_step.h"
-#include "brep_split.h"
+#include "shotpaint/export/cad/bodies_step.h"
+#include "shotpaint/export/cad/brep_split.h"
+#include "shotpaint/geometry/boundary/painting_boundaries.h"
 #include "split_cases.h"
 
 namespace shotpaint::bench {
@@ -36,7 +38,7 @@ double seconds_since(Clock::time_point start) {
 struct Prepared {
   BrepPart part;
   TessellatedPart mesh;
-  TracedCase traced;
+  PaintingBoundaries traced;
   std::optional<BrepSplitResult> skin, cut;
 };
 
@@ -48,13 +50,13 @@ Prepared& prepared(std::size_t index) {
     p = std::make_unique<Prepared>();
     p->part = load_case_part(c);
     p->mesh = tessellate(p->part);
-    p->traced = filter_and_trace(*paint_case(c, p->mesh));
+    p->traced = smooth_painting_boundaries(*paint_case(c, p->mesh));
   }
   return *p;
 }
 
-BrepSplitOptions options_for(std::size_t index, SplitMode mode) {
-  BrepSplitOptions o;
+SplitOptions options_for(std::size_t index, SplitMode mode) {
+  SplitOptions o;
   o.mode = mode;
   o.thickness = split_cases()[index].thickness;
   return o;  // cut direction: the region's mean normal, as the CLI's default
@@ -82,7 +84,7 @@ bool is_check(const std::string& key) { return key.rfind("check_", 0) == 0; }
 std::map<std::string, double> timed_split(std::size_t index, SplitMode mode,
                                           std::optional<BrepSplitResult>* keep = nullptr) {
   Prepared& p = prepared(index);
-  BrepSplitOptions o = options_for(index, mode);
+  SplitOptions o = options_for(index, mode);
   std::map<std::string, double> seconds;
   std::string current;
   Clock::time_point started = Clock::now();
@@ -135,7 +137,7 @@ void bm_trace(benchmark::State& state, std::size_t index) {
   for (auto _ : state) {
     std::unique_ptr<PaintedMesh> painted = paint_case(split_cases()[index], p.mesh);
     const Clock::time_point t = Clock::now();
-    TracedCase traced = filter_and_trace(*painted);
+    PaintingBoundaries traced = smooth_painting_boundaries(*painted);
     state.SetIterationTime(seconds_since(t));
     state.counters["curves"] = double(traced.curves.size());
   }

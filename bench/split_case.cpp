@@ -17,12 +17,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bodies_step.h"
-#include "curve_files.h"
-#include "shotpaint/geometry/atomic_file.h"
+#include "shotpaint/export/cad/bodies_step.h"
+#include "shotpaint/export/formats/curve_files.h"
+#include "shotpaint/geometry/boundary/painting_boundaries.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/stroke_file.h"
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/io/stroke_file.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "split_cases.h"
 
 namespace fs = std::filesystem;
@@ -31,17 +32,6 @@ namespace shotpaint::bench {
 namespace {
 
 nlohmann::json to_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-
-double painted_area(const LeafMesh& leaves, Material m) {
-  double area = 0.0;
-  for (std::size_t t = 0; t < leaves.mesh.triangles.size(); ++t) {
-    if (leaves.materials[t] != m) continue;
-    const Tri& q = leaves.mesh.triangles[t];
-    const Vec3& a = leaves.mesh.positions[q[0]];
-    area += 0.5 * (leaves.mesh.positions[q[1]] - a).cross(leaves.mesh.positions[q[2]] - a).norm();
-  }
-  return area;
-}
 
 // A point of the tessellation moved onto its exact face.
 Vec3 on_face(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh, const Vec3& x) {
@@ -62,7 +52,7 @@ void export_case(const SplitCase& c, const fs::path& folder) {
   const TessellatedPart mesh = tessellate(part);
   std::unique_ptr<PaintedMesh> painted = paint_case(c, mesh);
   const Stroke stroke = case_stroke(c, *painted);
-  const TracedCase traced = filter_and_trace(*painted);
+  const PaintingBoundaries traced = smooth_painting_boundaries(*painted);
   const TriangleBvh bvh(mesh.mesh);
 
   std::vector<ExportCurve> curves;
@@ -80,6 +70,8 @@ void export_case(const SplitCase& c, const fs::path& folder) {
   write_strokes_jsonl(folder / "strokes.jsonl", {stroke});
 
   const Vec3 inside = on_face(part, mesh, bvh, stroke.samples[stroke.samples.size() / 2].position);
+  const Vec3 normal = painted_normal_sum(traced.leaves, 1);
+  if (!(normal.norm() > 0.0)) throw InvalidInputError(c.name + ": nothing is painted with material 1");
   const nlohmann::json j = {
       {"name", c.name},
       {"part", fs::absolute(part_file).string()},
@@ -87,10 +79,10 @@ void export_case(const SplitCase& c, const fs::path& folder) {
       {"strokes", fs::absolute(folder / "strokes.jsonl").string()},
       {"curves", fs::absolute(folder / "curves.json").string()},
       {"thickness", c.thickness},
-      {"direction", to_json(painted_mean_normal(traced.leaves, 1))},
+      {"direction", to_json(normal.normalized())},
       {"material", 1},
       {"inside_point", to_json(inside)},
-      {"painted_area", painted_area(traced.leaves, 1)},
+      {"painted_area", leaf_material_areas(traced.leaves)[1]},
       {"part_volume", part.volume()},
       {"face_count", part.face_count()},
       {"triangles", mesh.mesh.triangles.size()},

@@ -1,8 +1,7 @@
 #include "split_cases.h"
 
-#include "shotpaint/geometry/corner_filter.h"
 #include "shotpaint/geometry/errors.h"
-#include "toothbrush.h"
+#include "shotpaint/samples/toothbrush.h"
 
 namespace shotpaint::bench {
 namespace {
@@ -69,26 +68,6 @@ std::unique_ptr<PaintedMesh> paint_case(const SplitCase& c, const TessellatedPar
   painted->paint_stroke(case_stroke(c, *painted));
   painted->settle();
   return painted;
-}
-
-TracedCase filter_and_trace(PaintedMesh& painted) {
-  painted.edit_as_step([](SubdivisionForest& forest) { filter_sharp_corners(forest, {}); });
-  TracedCase out;
-  out.leaves = extract_leaf_mesh(painted.forest());
-  out.curves = smooth_boundaries(out.leaves, painted.surface());
-  return out;
-}
-
-Vec3 painted_mean_normal(const LeafMesh& leaves, Material material) {
-  Vec3 sum = Vec3::Zero();
-  for (std::size_t t = 0; t < leaves.mesh.triangles.size(); ++t) {
-    if (leaves.materials[t] != material) continue;
-    const Tri& q = leaves.mesh.triangles[t];
-    const Vec3& a = leaves.mesh.positions[q[0]];
-    sum += (leaves.mesh.positions[q[1]] - a).cross(leaves.mesh.positions[q[2]] - a);
-  }
-  if (!(sum.norm() > 0.0)) throw InvalidInputError("nothing is painted with material " + std::to_string(int{material}));
-  return sum.normalized();
 }
 
 }  // namespace shotpaint::bench

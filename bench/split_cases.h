@@ -1,18 +1,16 @@
-// The parts the split benchmarks run on, each with its fixed painting, and
-// the pipeline `shotpaint split` runs on them (read, tessellate, paint,
-// filter + trace + smooth), step by step, so split_bench can time each step
-// and split_case can export what the FreeCAD route needs.
+// The parts the split benchmarks run on, each with its fixed painting, read
+// and painted as `shotpaint split` does, so split_bench can time each step of
+// the pipeline (smooth_painting_boundaries, then split_part) and split_case
+// can export what the FreeCAD route needs.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "brep_part.h"
-#include "brep_tessellation.h"
-#include "shotpaint/geometry/boundary_curves.h"
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/export/cad/brep_part.h"
+#include "shotpaint/export/cad/brep_tessellation.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 
@@ -37,18 +35,5 @@ Stroke case_stroke(const SplitCase& c, const PaintedMesh& painted);
 
 // Paints the stroke on a fresh painted mesh of `mesh` and settles it.
 std::unique_ptr<PaintedMesh> paint_case(const SplitCase& c, const TessellatedPart& mesh);
-
-struct TracedCase {
-  LeafMesh leaves;
-  std::vector<SmoothBoundary> curves;
-};
-
-// As `shotpaint split` does after painting: sharp corners filtered as one
-// undo step, the leaves extracted, the boundaries traced and smoothed.
-TracedCase filter_and_trace(PaintedMesh& painted);
-
-// Area-weighted mean normal of the leaves painted with `material` (unit
-// length): the cut direction split_part picks when none is given.
-Vec3 painted_mean_normal(const LeafMesh& leaves, Material material);
 
 }  // namespace shotpaint::bench

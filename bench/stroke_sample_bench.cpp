@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bench_meshes.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace shotpaint::bench {
 namespace {

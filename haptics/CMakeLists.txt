@@ -22,4 +22,4 @@ add_library(shotpaint_haptics
 target_include_directories(shotpaint_haptics PUBLIC include)
 target_link_libraries(shotpaint_haptics
   PUBLIC shotpaint_geometry Threads::Threads
-  PRIVATE PkgConfig::LIBUSB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+  PRIVATE shotpaint_io PkgConfig::LIBUSB nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

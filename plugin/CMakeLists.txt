@@ -13,14 +13,14 @@ pybind11_add_module(_shotpaint MODULE NO_EXTRAS  # no LTO: lean builds on two co
   src/painting.cpp
   src/boundaries.cpp
   src/trim.cpp
-  src/materials.cpp
+  src/material_lists.cpp
   src/split_reports.cpp
   src/cad.cpp
   src/mesh_split.cpp
   src/haptics.cpp
 )
-target_link_libraries(_shotpaint PRIVATE shotpaint_geometry shotpaint_brep shotpaint_bodies shotpaint_mesh_split
-  shotpaint_haptics)
+target_link_libraries(_shotpaint PRIVATE shotpaint_geometry shotpaint_io shotpaint_split shotpaint_formats
+  shotpaint_cad shotpaint_mesh_split shotpaint_haptics)
 set(SHOTPAINT_PYTHON_DIR "${CMAKE_BINARY_DIR}/python" CACHE INTERNAL "")
 set_target_properties(_shotpaint PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${SHOTPAINT_PYTHON_DIR}/shotpaint")
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds Shotpaint with CMake, Ninja and ccache.
 #   scripts/build.sh release    build/release: everything (CLI, tests, benchmarks)
-#   scripts/build.sh sanitize   build/sanitize: the kernel and its tests under ASan + UBSan
+#   scripts/build.sh sanitize   build/sanitize: the kernel, haptics and their tests under ASan + UBSan
 # Further arguments name Ninja targets to build (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +14,7 @@ case "$kind" in
     flags=(-DCMAKE_BUILD_TYPE=Release) ;;
   sanitize)
     flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DSHOTPAINT_SANITIZE=ON
-           -DSHOTPAINT_BUILD_CLI=OFF -DSHOTPAINT_BUILD_BENCH=OFF) ;;
+           -DSHOTPAINT_BUILD_EXPORT=OFF -DSHOTPAINT_BUILD_CLI=OFF -DSHOTPAINT_BUILD_BENCH=OFF) ;;
   *)
     echo "usage: scripts/build.sh [release|sanitize]" >&2; exit 2 ;;
 esac

@@ -2,41 +2,55 @@
 set(SHOTPAINT_MESH_DIR "${CMAKE_SOURCE_DIR}/../shared/data/meshes")
 
 add_executable(geometry_tests
-  geometry/boundary_curves_test.cpp
-  geometry/boundary_trace_test.cpp
-  geometry/boundary_trim_test.cpp
-  geometry/trim_resolution_test.cpp
-  geometry/catmull_rom_test.cpp
-  geometry/colored_obj_test.cpp
-  geometry/corner_filter_test.cpp
-  geometry/curve_repaint_test.cpp
-  geometry/default_part_test.cpp
   geometry/materials_test.cpp
-  geometry/merge_back_test.cpp
-  geometry/mesh_io_test.cpp
   geometry/mesh_report_test.cpp
-  geometry/mmu_segmentation_test.cpp
-  geometry/paint_history_test.cpp
-  geometry/painted_3mf_test.cpp
-  geometry/painted_mesh_test.cpp
   geometry/preprocess_test.cpp
   geometry/primitive_distance_test.cpp
-  geometry/sphere_paint_test.cpp
-  geometry/stroke_file_test.cpp
-  geometry/subdivision_forest_test.cpp
-  geometry/subdivision_test.cpp
-  geometry/surface_projection_test.cpp
-  geometry/triangle_bvh_test.cpp
-  geometry/zip_package_test.cpp
+  geometry/paint/leaf_mesh_test.cpp
+  geometry/paint/merge_back_test.cpp
+  geometry/paint/paint_history_test.cpp
+  geometry/paint/painted_mesh_test.cpp
+  geometry/paint/sphere_paint_test.cpp
+  geometry/paint/subdivision_forest_test.cpp
+  geometry/paint/subdivision_test.cpp
+  geometry/paint/triangle_bvh_test.cpp
+  geometry/boundary/boundary_curves_test.cpp
+  geometry/boundary/boundary_trace_test.cpp
+  geometry/boundary/boundary_trim_test.cpp
+  geometry/boundary/catmull_rom_test.cpp
+  geometry/boundary/corner_filter_test.cpp
+  geometry/boundary/curve_repaint_test.cpp
+  geometry/boundary/painting_boundaries_test.cpp
+  geometry/boundary/surface_projection_test.cpp
+  geometry/boundary/trim_resolution_test.cpp
 )
 target_include_directories(geometry_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(geometry_tests PRIVATE shotpaint_geometry GTest::gtest_main)
+# Some algorithm tests read the shared meshes, through the io library.
+target_link_libraries(geometry_tests PRIVATE shotpaint_geometry shotpaint_io GTest::gtest_main)
 target_compile_definitions(geometry_tests PRIVATE
   SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
   SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
+# The kernel's files, each format with broken files of its own.
+add_executable(io_tests
+  geometry/io/colored_obj_test.cpp
+  geometry/io/materials_file_test.cpp
+  geometry/io/mesh_io_test.cpp
+  geometry/io/mmu_segmentation_test.cpp
+  geometry/io/painted_3mf_test.cpp
+  geometry/io/stroke_file_test.cpp
+  geometry/io/zip_package_test.cpp
+)
+target_include_directories(io_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(io_tests PRIVATE shotpaint_io GTest::gtest_main)
+target_compile_definitions(io_tests PRIVATE
+  SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}"
+  SHOTPAINT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+
 include(GoogleTest)
 gtest_discover_tests(geometry_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(haptics_tests
   haptics/falcon_device_test.cpp
@@ -56,7 +70,7 @@ add_executable(haptics_tests
   haptics/workspace_mapping_test.cpp
 )
 target_include_directories(haptics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(haptics_tests PRIVATE shotpaint_haptics GTest::gtest_main)
+target_link_libraries(haptics_tests PRIVATE shotpaint_haptics shotpaint_io GTest::gtest_main)
 # A stand-in for the vendor's OpenHaptics runtime (no Touch here): the same C
 # entry points, loaded with dlopen by the tests as libHD.so would be.
 add_library(fake_hd_runtime MODULE haptics/fake_hd_runtime.cpp)
@@ -71,7 +85,7 @@ gtest_discover_tests(haptics_tests DISCOVERY_TIMEOUT 60)
 
 # Command-line tests drive the real `shotpaint` binary (and PrusaSlicer where
 # installed) with Debian's Python.
-if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
+if(TARGET shotpaint AND NOT SHOTPAINT_SANITIZE)
   add_test(NAME cli_tests
     COMMAND /usr/bin/python3 -m unittest -v test_cli test_prusaslicer test_boundary_cli test_trim_cli test_split_cli test_demo_cli test_haptics_cli
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
@@ -80,10 +94,10 @@ if(SHOTPAINT_BUILD_CLI AND NOT SHOTPAINT_SANITIZE)
     TIMEOUT 900)
 endif()
 
-# File export tests (boundary curves as JSON, OBJ, STEP, IGES) live with the
-# export folder, which is built with the command line.
-if(SHOTPAINT_BUILD_CLI)
+# The export libraries' tests, and the sample parts'.
+if(SHOTPAINT_BUILD_EXPORT)
   add_subdirectory(export)
+  add_subdirectory(cli/samples)
 endif()
 
 # The Python module's tests, with the Python FreeCAD uses.

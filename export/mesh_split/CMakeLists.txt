@@ -1,9 +1,15 @@
 # Mesh split with CGAL's corefinement: mesh_split_cgal.cpp is the only
 # translation unit that sees CGAL (exact predicates, GMP), never next to OCCT;
-# the tools it cuts with are built in plain code (skin_tool, sweep_tube).
+# the tools it cuts with are built in plain code (skin_tool, sweep_tube), and
+# split_painted_mesh.cpp is the route from a painting to it.
 find_package(CGAL REQUIRED)
-add_library(shotpaint_mesh_split mesh_split_cgal.cpp skin_tool.cpp sweep_tube.cpp)
-target_include_directories(shotpaint_mesh_split PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(shotpaint_mesh_split
+  src/mesh_split_cgal.cpp
+  src/skin_tool.cpp
+  src/split_painted_mesh.cpp
+  src/sweep_tube.cpp
+)
+target_include_directories(shotpaint_mesh_split PUBLIC include)
 target_link_libraries(shotpaint_mesh_split
-  PUBLIC shotpaint_geometry shotpaint_bodies
+  PUBLIC shotpaint_geometry shotpaint_split shotpaint_formats
   PRIVATE CGAL::CGAL)

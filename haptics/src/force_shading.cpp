@@ -5,7 +5,7 @@
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/median_split_tree.h"
+#include "shotpaint/geometry/paint/median_split_tree.h"
 
 namespace shotpaint::haptics {
 namespace {

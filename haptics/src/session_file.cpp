@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "shotpaint/geometry/atomic_file.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint::haptics {
 

@@ -36,8 +36,17 @@ def _kernel_and_side(painting, painted_side):
     return painting.kernel if hasattr(painting, "kernel") else painting
 
 
+def _corner_angle(corner_angle_deg):
+    if corner_angle_deg is None:
+        return 0.0
+    if not 0.0 < corner_angle_deg <= 180.0:
+        raise _shotpaint.InvalidInputError(
+            f"corner_angle_deg must lie in (0, 180], got {corner_angle_deg!r}")
+    return float(corner_angle_deg)
+
+
 def boundaries(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0,
-               painted_side="left"):
+               painted_side="left", corner_angle_deg=None):
     """Trace the region boundaries of ``painting`` and smooth them.
 
     spacing: key-point spacing in model units (0: ``auto_spacing_edges``
@@ -45,16 +54,20 @@ def boundaries(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=4
     boundary runs along a fold sharper than this it stays on the fold (180
     turns this off). painted_side: which side the brush painted ("left" for
     painting, "right" for erasing, "unknown" to follow the staircase).
+    corner_angle_deg: filter painted corners sharper than this first, as
+    ``shotpaint boundary`` does (135 there); None traces the painting as it
+    is. The painting itself is not changed.
     Returns a list of :class:`Boundary`.
     """
     kernel = _kernel_and_side(painting, painted_side)
     curves = _shotpaint.smooth_boundaries(kernel, float(spacing), float(auto_spacing_edges),
-                                          float(crease_angle_deg), painted_side)
+                                          float(crease_angle_deg), painted_side,
+                                          _corner_angle(corner_angle_deg))
     return [Boundary(**c) for c in curves]
 
 
 def repaint(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0,
-            painted_side="left"):
+            painted_side="left", corner_angle_deg=None):
     """The painted mesh cut along its smooth boundaries (:func:`boundaries`,
     same arguments), every piece in the material on its side: the regions
     end exactly on the curves instead of on the staircase of leaf edges.
@@ -67,4 +80,5 @@ def repaint(painting, spacing=0.0, auto_spacing_edges=4.0, crease_angle_deg=45.0
     """
     kernel = _kernel_and_side(painting, painted_side)
     return _shotpaint.repaint_to_curves(kernel, float(spacing), float(auto_spacing_edges),
-                                        float(crease_angle_deg), painted_side)
+                                        float(crease_angle_deg), painted_side,
+                                        _corner_angle(corner_angle_deg))

@@ -9,6 +9,8 @@ import numpy as np
 from . import _shotpaint
 from .painting import Painting
 
+SPLIT_MODES = _shotpaint.SPLIT_MODES  # ("skin", "cut")
+
 
 class CadPart:
     """A B-rep part. Make one with :meth:`read` or :meth:`from_brep_text`."""
@@ -74,6 +76,9 @@ class CadPart:
         region) or "cut" (cut through along each boundary, swept along
         ``direction`` or each region's mean normal). on_step(name) is called
         as each step starts; an exception it raises stops the split.
+        Sharp painted corners are filtered first and the boundaries smoothed,
+        as ``shotpaint split`` does; the painting itself is not changed. The
+        painting must lie on this part (a tessellation of it).
         Returns a :class:`CadSplit`.
         """
         self._require_tessellation()
@@ -125,8 +130,10 @@ class CadSplit:
 
 
 def split_mesh(painting, materials=(), mode="skin", thickness=1.5, direction=None):
-    """Split a painted closed mesh (a scan) into bodies with CGAL. Returns a
-    :class:`MeshSplit`."""
+    """Split a painted closed mesh (a scan) into bodies with CGAL: sharp
+    corners filtered, the boundaries smoothed and the regions repainted to
+    them, as ``shotpaint split`` does with a mesh (the painting itself is not
+    changed). Arguments as :meth:`CadPart.split`. Returns a :class:`MeshSplit`."""
     return MeshSplit(_shotpaint.split_mesh(painting.kernel, list(materials), mode,
                                            float(thickness), _direction(direction)))
 

@@ -6,17 +6,20 @@ import numpy as np
 
 from . import _shotpaint
 
-# Material 0 is the base (painting with it erases); 1..14 are paints. The
-# saved form (PrusaSlicer's encoding) has no state for a fifteenth paint.
-MATERIAL_COUNT = 15
+# The kernel's material ids are 0..MATERIAL_COUNT - 1 (0 is the base:
+# painting with it erases). A painting is saved (to_codes, a 3MF) in
+# PrusaSlicer's encoding, which carries ids 0..MATERIALS_IN_3MF - 1: those are
+# the ones a Painting paints with.
+MATERIAL_COUNT = _shotpaint.MATERIAL_COUNT
+MATERIALS_IN_3MF = _shotpaint.MATERIALS_IN_3MF
 
 
 def _material(material):
     if isinstance(material, bool) or not isinstance(material, numbers.Integral):
         raise _shotpaint.InvalidInputError(f"material must be an integer, got {material!r}")
-    if not 0 <= material < MATERIAL_COUNT:
+    if not 0 <= material < MATERIALS_IN_3MF:
         raise _shotpaint.InvalidInputError(
-            f"material {material} is outside 0..{MATERIAL_COUNT - 1} (0 erases)")
+            f"material {material} is outside 0..{MATERIALS_IN_3MF - 1} (0 erases)")
     return int(material)
 
 

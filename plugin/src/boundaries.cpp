@@ -5,11 +5,9 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shotpaint/geometry/boundary_curves.h"
-#include "shotpaint/geometry/curve_repaint.h"
+#include "shotpaint/geometry/boundary/curve_repaint.h"
+#include "shotpaint/geometry/boundary/painting_boundaries.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/painted_mesh.h"
 
 namespace py = pybind11;
 
@@ -23,31 +21,29 @@ PaintedSide side_of(const std::string& text) {
   throw InvalidInputError("painted_side: \"" + text + "\" is none of left, right, unknown");
 }
 
-BoundaryOptions options_of(double spacing, double auto_spacing_edges, double crease_angle_deg,
-                           const std::string& painted_side) {
-  BoundaryOptions o;
-  o.spacing = spacing;
-  o.auto_spacing_edges = auto_spacing_edges;
-  o.crease_angle_deg = crease_angle_deg;
-  o.painted_side = side_of(painted_side);
+// corner_angle_deg 0: the painting as it is (no corner filter).
+PaintingBoundaryOptions options_of(double spacing, double auto_spacing_edges,
+                                   double crease_angle_deg, const std::string& painted_side,
+                                   double corner_angle_deg) {
+  PaintingBoundaryOptions o;
+  o.filter_corners = corner_angle_deg != 0.0;
+  o.corners.threshold_degrees = corner_angle_deg;
+  o.curves.spacing = spacing;
+  o.curves.auto_spacing_edges = auto_spacing_edges;
+  o.curves.crease_angle_deg = crease_angle_deg;
+  o.curves.painted_side = side_of(painted_side);
   return o;
 }
 
-// The painting's leaf mesh and its smooth boundaries. Call without the GIL.
-std::vector<SmoothBoundary> curves_of(PaintedMesh& mesh, const BoundaryOptions& o, LeafMesh& leaves) {
-  mesh.settle();
-  leaves = extract_leaf_mesh(mesh.forest());
-  return smooth_boundaries(leaves, mesh.surface(), o);
-}
-
 py::list boundaries_of(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
-                       double crease_angle_deg, const std::string& painted_side) {
-  const BoundaryOptions o = options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side);
+                       double crease_angle_deg, const std::string& painted_side,
+                       double corner_angle_deg) {
+  const PaintingBoundaryOptions o =
+      options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side, corner_angle_deg);
   std::vector<SmoothBoundary> curves;
   {
     py::gil_scoped_release unlocked;
-    LeafMesh leaves;
-    curves = curves_of(mesh, o, leaves);
+    curves = smooth_painting_boundaries(mesh, o).curves;
   }
   py::list out;
   for (const SmoothBoundary& c : curves) {
@@ -70,16 +66,17 @@ py::list boundaries_of(PaintedMesh& mesh, double spacing, double auto_spacing_ed
 // its side: the painted regions bounded by the curves instead of the
 // staircase. The painting itself is not changed.
 py::dict repainted(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
-                   double crease_angle_deg, const std::string& painted_side) {
-  const BoundaryOptions o = options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side);
+                   double crease_angle_deg, const std::string& painted_side,
+                   double corner_angle_deg) {
+  const PaintingBoundaryOptions o =
+      options_of(spacing, auto_spacing_edges, crease_angle_deg, painted_side, corner_angle_deg);
   RepaintResult r;
   std::size_t curve_count = 0;
   {
     py::gil_scoped_release unlocked;
-    LeafMesh leaves;
-    const std::vector<SmoothBoundary> curves = curves_of(mesh, o, leaves);
-    curve_count = curves.size();
-    r = repaint_to_curves(leaves, curves);
+    const PaintingBoundaries b = smooth_painting_boundaries(mesh, o);
+    curve_count = b.curves.size();
+    r = repaint_to_curves(b.leaves, b.curves);
   }
   py::dict d;
   d["points"] = to_array(r.mesh.mesh.positions);
@@ -95,9 +92,11 @@ py::dict repainted(PaintedMesh& mesh, double spacing, double auto_spacing_edges,
 
 void bind_boundaries(py::module_& m) {
   m.def("smooth_boundaries", &boundaries_of, py::arg("painting"), py::arg("spacing"),
-        py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"));
+        py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"),
+        py::arg("corner_angle_deg"));
   m.def("repaint_to_curves", &repainted, py::arg("painting"), py::arg("spacing"),
-        py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"));
+        py::arg("auto_spacing_edges"), py::arg("crease_angle_deg"), py::arg("painted_side"),
+        py::arg("corner_angle_deg"));
 }
 
 }  // namespace shotpaint::python

@@ -8,32 +8,21 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "bodies_3mf.h"
-#include "bodies_stl.h"
-#include "bodies_step.h"
-#include "body_meshes.h"
-#include "brep_split.h"
-#include "brep_text.h"
-#include "materials.h"
+#include "shotpaint/export/formats/bodies_3mf.h"
+#include "shotpaint/export/formats/bodies_stl.h"
+#include "shotpaint/export/cad/bodies_step.h"
+#include "shotpaint/export/cad/body_meshes.h"
+#include "shotpaint/export/cad/split_painted_part.h"
+#include "shotpaint/export/cad/brep_text.h"
+#include "material_lists.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 #include "split_reports.h"
 
 namespace py = pybind11;
 
 namespace shotpaint::python {
 namespace {
-
-// The painting must be on this tessellation: the same points and triangles.
-void require_painted_on(const PaintedMesh& painting, const TessellatedPart& tess) {
-  const TriangleMesh& a = painting.base();
-  const TriangleMesh& b = tess.mesh;
-  if (a.positions != b.positions || a.triangles != b.triangles) {
-    throw InvalidInputError("split: the painting was not made on this part's tessellation (" +
-                            std::to_string(a.triangles.size()) + " triangles against " +
-                            std::to_string(b.triangles.size()) + "); paint the tessellation's mesh");
-  }
-}
 
 // A step callback that may be called with the GIL released: it takes the GIL
 // for the Python call. It holds a pointer, not a reference count, because it
@@ -51,19 +40,11 @@ std::function<void(const std::string&)> step_callback(const py::object& on_step)
 BrepSplitResult split_cad(const BrepPart& part, const TessellatedPart& tess, PaintedMesh& painting,
                           const py::list& materials, const std::string& mode, double thickness,
                           const std::vector<double>& direction, const py::object& on_step) {
-  require_painted_on(painting, tess);
-  BrepSplitOptions o;
-  o.mode = split_mode_of(mode);
-  o.thickness = thickness;
-  o.direction = split_direction_of(direction);
+  SplitOptions o = split_options_of(mode, thickness, direction);
   o.on_step = step_callback(on_step);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;
-  painting.settle();
-  if (o.on_step) o.on_step("tracing and smoothing the boundaries");
-  const LeafMesh leaves = extract_leaf_mesh(painting.forest());
-  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painting.surface());
-  return split_part(part, tess, leaves, curves, table, o);
+  return std::move(split_painted_part(part, tess, painting, table, o).split);
 }
 
 py::list bodies_of(const BrepPart& bodies) {

@@ -11,7 +11,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 #include "shotpaint/haptics/falcon_device.h"
 #include "shotpaint/haptics/haptic_loop.h"
 #include "shotpaint/haptics/libusb_transport.h"

@@ -1,18 +1,17 @@
 // Splitting a painted closed mesh (a scan) into molding bodies, for Python:
 // the regions are repainted to their smooth curves and split with CGAL
-// (behind mesh_split.h; this file never sees CGAL).
+// (split_painted_mesh.h; this file never sees CGAL).
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "arrays.h"
 #include "bindings.h"
-#include "bodies_3mf.h"
-#include "bodies_stl.h"
-#include "materials.h"
-#include "mesh_split.h"
-#include "shotpaint/geometry/curve_repaint.h"
+#include "shotpaint/export/formats/bodies_3mf.h"
+#include "shotpaint/export/formats/bodies_stl.h"
+#include "material_lists.h"
+#include "shotpaint/export/mesh_split/split_painted_mesh.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 #include "split_reports.h"
 
 namespace py = pybind11;
@@ -22,17 +21,10 @@ namespace {
 
 MeshSplitResult split(PaintedMesh& painting, const py::list& materials, const std::string& mode,
                       double thickness, const std::vector<double>& direction) {
-  MeshSplitOptions o;
-  o.mode = split_mode_of(mode);
-  o.thickness = thickness;
-  o.direction = split_direction_of(direction);
+  const SplitOptions o = split_options_of(mode, thickness, direction);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;
-  painting.settle();
-  const LeafMesh leaves = extract_leaf_mesh(painting.forest());
-  const std::vector<SmoothBoundary> curves = smooth_boundaries(leaves, painting.surface());
-  const LeafMesh repainted = repaint_to_curves(leaves, curves).mesh;
-  return split_mesh(repainted, curves, table, o);
+  return std::move(split_painted_mesh(painting, table, o).split);
 }
 
 py::list bodies_of(const MeshSplitResult& r) {

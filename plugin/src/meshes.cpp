@@ -3,7 +3,7 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shotpaint/geometry/mesh_io.h"
+#include "shotpaint/geometry/io/mesh_io.h"
 
 namespace py = pybind11;
 

@@ -1,10 +1,18 @@
 // `_shotpaint`: the C++ kernel for Python (the FreeCAD workbench and
 // scripts). The `shotpaint` package around it checks arguments and documents
 // the API; this module is its private half.
+#include <pybind11/stl.h>
+
 #include "bindings.h"
+#include "shotpaint/export/split/split_options.h"
+#include "shotpaint/geometry/types.h"
 
 PYBIND11_MODULE(_shotpaint, m) {
   m.doc() = "Shotpaint's C++ kernel (use the shotpaint package, not this module)";
+  // The kernel's limits and names, so Python never keeps copies of its own.
+  m.attr("MATERIAL_COUNT") = shotpaint::kMaterialCount;
+  m.attr("MATERIALS_IN_3MF") = shotpaint::kMaterialsIn3mf;
+  m.attr("SPLIT_MODES") = pybind11::tuple(pybind11::cast(shotpaint::split_mode_names()));
   shotpaint::python::bind_errors(m);
   shotpaint::python::bind_meshes(m);
   shotpaint::python::bind_painting(m);

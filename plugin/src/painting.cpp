@@ -8,11 +8,11 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shotpaint/geometry/corner_filter.h"
+#include "shotpaint/geometry/boundary/corner_filter.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/mmu_segmentation.h"
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/geometry/io/mmu_segmentation.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace py = pybind11;
 

@@ -26,18 +26,17 @@ py::dict to_dict(const SplitReport& report) {
   return out;
 }
 
-SplitMode split_mode_of(const std::string& text) {
-  if (text == "skin") return SplitMode::kSkin;
-  if (text == "cut") return SplitMode::kCut;
-  throw InvalidInputError("mode: \"" + text + "\" is neither skin nor cut");
-}
-
-Vec3 split_direction_of(const std::vector<double>& xyz) {
-  if (xyz.empty()) return Vec3::Zero();
-  if (xyz.size() != 3) throw InvalidInputError("direction: give three numbers x, y, z");
-  const Vec3 d(xyz[0], xyz[1], xyz[2]);
-  if (!d.allFinite() || !(d.norm() > 0.0)) throw InvalidInputError("direction: not a direction");
-  return d.normalized();
+SplitOptions split_options_of(const std::string& mode, double thickness,
+                              const std::vector<double>& direction) {
+  SplitOptions o;
+  o.mode = parse_split_mode(mode, "mode");
+  check_thickness(thickness, "thickness");
+  o.thickness = thickness;
+  if (!direction.empty()) {
+    if (direction.size() != 3) throw InvalidInputError("direction: give three numbers x, y, z");
+    o.direction = user_direction(Vec3(direction[0], direction[1], direction[2]), "direction");
+  }
+  return o;
 }
 
 }  // namespace shotpaint::python

@@ -1,23 +1,23 @@
 // What a split reports, as Python dicts (the same keys as `shotpaint split
-// --report`).
+// --report`), and the split's options from Python's arguments.
 #pragma once
 
 #include <pybind11/pybind11.h>
 
+#include <string>
 #include <vector>
 
-#include "shotpaint/geometry/triangle_mesh.h"
-#include "split_report.h"
+#include "shotpaint/export/split/split_options.h"
+#include "shotpaint/export/split/split_report.h"
 
 namespace shotpaint::python {
 
 pybind11::dict to_dict(const SplitReport& report);
 
-// Parses "skin" / "cut"; throws InvalidInputError for anything else.
-SplitMode split_mode_of(const std::string& text);
-
-// A cut direction: empty gives zero (each region's mean normal), else three
-// finite numbers not all zero, normalised; throws InvalidInputError otherwise.
-Vec3 split_direction_of(const std::vector<double>& xyz);
+// The split's options from the Python call's arguments, checked as the
+// command line checks its own (parse_split_mode, check_thickness,
+// user_direction): `direction` empty gives zero (each region's mean normal).
+SplitOptions split_options_of(const std::string& mode, double thickness,
+                              const std::vector<double>& direction);
 
 }  // namespace shotpaint::python

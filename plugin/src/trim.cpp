@@ -7,11 +7,11 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shotpaint/geometry/boundary_trim.h"
+#include "shotpaint/geometry/boundary/boundary_trim.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/materials.h"
-#include "shotpaint/geometry/painted_mesh.h"
-#include "shotpaint/geometry/trim_resolution.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
+#include "shotpaint/geometry/boundary/trim_resolution.h"
 
 namespace py = pybind11;
 

@@ -15,7 +15,7 @@
 #include <utility>
 
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/leaf_mesh.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint::test {

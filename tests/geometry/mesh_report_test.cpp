@@ -6,7 +6,7 @@
 
 #include "geometry/test_meshes.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/mesh_io.h"
+#include "shotpaint/geometry/io/mesh_io.h"
 
 namespace shotpaint {
 namespace {

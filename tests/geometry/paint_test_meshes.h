@@ -8,10 +8,10 @@
 #include <map>
 #include <utility>
 
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/stroke_file.h"
-#include "shotpaint/geometry/subdivision_forest.h"
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/geometry/paint/stroke.h"
+#include "shotpaint/geometry/paint/subdivision_forest.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint::test {

@@ -11,7 +11,7 @@
 #include "haptics/lcg.h"
 #include "geometry/test_meshes.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 
 namespace shotpaint::haptics {
 namespace {

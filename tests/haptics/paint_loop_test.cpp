@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "../geometry/paint_test_meshes.h"
-#include "shotpaint/geometry/leaf_mesh.h"
-#include "shotpaint/geometry/stroke_file.h"
+#include "geometry/paint_test_meshes.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/geometry/io/stroke_file.h"
 #include "shotpaint/haptics/session_file.h"
 
 namespace shotpaint::haptics {

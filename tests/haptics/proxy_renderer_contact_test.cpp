@@ -10,7 +10,7 @@
 #include "geometry/test_meshes.h"
 #include "haptics/lcg.h"
 #include "haptics/proxy_test_support.h"
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "shotpaint/haptics/proxy_renderer.h"
 
 namespace shotpaint::haptics {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../geometry/paint_test_meshes.h"
+#include "geometry/paint_test_meshes.h"
 
 namespace shotpaint::haptics {
 namespace {

@@ -1,19 +1,16 @@
 // The paint materials: id 0 is the base material (painting with it erases),
-// ids 1..15 are paints. Each has a name and a display colour. Sixteen is what
-// PrusaSlicer's painting encoding carries.
+// ids 1..15 are paints (kMaterialCount, types.h). Each has a name and a
+// display colour. Materials files (JSON) are read and written by io/materials_file.h.
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "shotpaint/geometry/subdivision_forest.h"
+#include "shotpaint/geometry/types.h"
 
 namespace shotpaint {
-
-inline constexpr int kMaterialCount = 16;
 
 struct MaterialInfo {
   Material id = 0;
@@ -36,9 +33,5 @@ class MaterialTable {
  private:
   std::array<MaterialInfo, kMaterialCount> table_;
 };
-
-// Reads a JSON list of {"id": 1, "name": "TPE grip", "color": "#2060c0"} over
-// the defaults. Throws ParseError (with the list index) or IoError.
-MaterialTable read_materials_json(const std::filesystem::path& path);
 
 }  // namespace shotpaint

@@ -2,17 +2,12 @@
 // vertex positions and triangles as indices into them (libigl-style arrays).
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-#include <array>
-#include <cstdint>
 #include <limits>
 #include <vector>
 
-namespace shotpaint {
+#include "shotpaint/geometry/types.h"
 
-using Vec3 = Eigen::Vector3d;
-using Tri = std::array<std::uint32_t, 3>;
+namespace shotpaint {
 
 struct TriangleMesh {
   std::vector<Vec3> positions;

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 
 namespace shotpaint::haptics {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "shotpaint/geometry/painted_mesh.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
 #include "shotpaint/haptics/haptic_loop.h"
 #include "shotpaint/haptics/loop_timing.h"
 

@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "shotpaint/geometry/stroke_file.h"
-#include "shotpaint/geometry/triangle_bvh.h"
+#include "shotpaint/geometry/paint/stroke.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "shotpaint/haptics/simulated_device.h"
 #include "shotpaint/haptics/workspace_mapping.h"
 

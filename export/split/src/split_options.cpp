@@ -1,0 +1,86 @@
+#include "shotpaint/export/split/split_options.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "shotpaint/geometry/errors.h"
+
+namespace shotpaint {
+namespace {
+
+constexpr SplitMode kModes[] = {SplitMode::kSkin, SplitMode::kCut};
+
+std::string number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+std::string vector_text(const Vec3& v) {
+  return "(" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + ")";
+}
+
+}  // namespace
+
+std::string split_mode_name(SplitMode mode) {
+  switch (mode) {
+    case SplitMode::kSkin:
+      return "skin";
+    case SplitMode::kCut:
+      return "cut";
+  }
+  throw InvalidInputError("unknown split mode " + std::to_string(static_cast<int>(mode)));
+}
+
+std::vector<std::string> split_mode_names() {
+  std::vector<std::string> names;
+  for (SplitMode m : kModes) names.push_back(split_mode_name(m));
+  return names;
+}
+
+SplitMode parse_split_mode(std::string_view text, const std::string& what) {
+  for (SplitMode m : kModes) {
+    if (text == split_mode_name(m)) return m;
+  }
+  throw InvalidInputError(what + ": \"" + std::string(text) + "\" is neither skin nor cut");
+}
+
+void check_thickness(double thickness, const std::string& what) {
+  if (!(thickness > 0.0) || !std::isfinite(thickness)) {
+    throw InvalidInputError(what + ": the skin thickness must be a positive, finite length, got " +
+                            number(thickness));
+  }
+}
+
+void check_skin_fits(double thickness, const Box3& part, const std::string& what) {
+  const double smallest = (part.max - part.min).minCoeff();
+  if (!(thickness < smallest)) {
+    throw InvalidInputError(what + ": a skin " + number(thickness) +
+                            " thick does not fit in the part: the skin thickness must be less "
+                            "than the part's smallest extent, " + number(smallest));
+  }
+}
+
+Vec3 user_direction(const Vec3& direction, const std::string& what) {
+  if (!direction.allFinite() || !(direction.norm() > 0.0)) {
+    throw InvalidInputError(what + ": " + vector_text(direction) +
+                            " is not a direction (three finite numbers, not all zero)");
+  }
+  return direction.normalized();
+}
+
+void check_split_options(const SplitOptions& options, const Box3& part, const std::string& what) {
+  split_mode_name(options.mode);  // throws for a value outside the enum
+  check_thickness(options.thickness, what);
+  if (options.mode == SplitMode::kSkin) check_skin_fits(options.thickness, part, what);
+  if (!options.direction.allFinite()) {
+    throw InvalidInputError(what + ": the cut direction " + vector_text(options.direction) +
+                            " is not finite");
+  }
+}
+
+void report_step(const SplitOptions& options, const std::string& name) {
+  if (options.on_step) options.on_step(name);
+}
+
+}  // namespace shotpaint

@@ -1,0 +1,115 @@
+#include "shotpaint/geometry/paint/sphere_paint.h"
+
+#include <gtest/gtest.h>
+
+#include "geometry/paint_test_meshes.h"
+#include "shotpaint/geometry/paint/painted_mesh.h"
+
+namespace shotpaint {
+namespace {
+
+using test::sample_at;
+
+Stroke dab(const Vec3& p, double r, Material m) { return Stroke{0, {sample_at(p, r, m)}}; }
+
+double area_where(const PaintedMesh& mesh, Material m, const std::function<bool(NodeId)>& where) {
+  double area = 0.0;
+  const SubdivisionForest& f = mesh.forest();
+  for (NodeId root = 0; root < f.base_triangle_count(); ++root) {
+    f.for_each_leaf(root, [&](NodeId leaf) {
+      if (f.node(leaf).material == m && where(leaf)) area += f.area(leaf);
+    });
+  }
+  return area;
+}
+
+// Paper Fig. 7a: the far side of a thin plate is inside the sphere but faces
+// away from the force.
+TEST(SpherePaint, ForceRuleKeepsTheFarSideOfAThinPlateClean) {
+  const double r = 1.0;
+  PaintedMesh plate(test::box(Vec3(-5, -5, -0.1), Vec3(5, 5, 0.1)));
+  plate.paint_stroke(dab(Vec3(0, 0, 0.1), r, 1));
+  const SubdivisionForest& f = plate.forest();
+  const double top = area_where(plate, 1, [&](NodeId l) { return f.normal(l).z() > 0.5; });
+  const double bottom = area_where(plate, 1, [&](NodeId l) { return f.normal(l).z() < -0.5; });
+  EXPECT_GT(top, 0.8 * M_PI * r * r * 0.81);
+  EXPECT_EQ(bottom, 0.0);
+}
+
+// Paper Fig. 7b: a second sheet within the sphere but not connected to the
+// contact is not painted, even though it faces the same way.
+TEST(SpherePaint, ConnectivityRuleDoesNotJumpAGap) {
+  TriangleMesh sheets = test::flat_grid(4, 4.0);
+  TriangleMesh second = test::flat_grid(4, 4.0);
+  const auto offset = static_cast<std::uint32_t>(sheets.positions.size());
+  for (Vec3 p : second.positions) sheets.positions.push_back(p + Vec3(4.3, 0, 0));  // gap 0.3
+  for (Tri t : second.triangles) sheets.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  PaintedMesh mesh(sheets);
+  const double r = 1.0;
+  mesh.paint_stroke(dab(Vec3(3.9, 2.0, 0.0), r, 3));
+  const SubdivisionForest& f = mesh.forest();
+  auto on_second = [&](NodeId l) { return f.corners(l)[0].x() > 4.15; };
+  auto on_first = [&](NodeId l) { return f.corners(l)[0].x() < 4.15; };
+  EXPECT_GT(area_where(mesh, 3, on_first), 0.5);
+  EXPECT_EQ(area_where(mesh, 3, on_second), 0.0);
+}
+
+// A dab on a flat, finely refined surface paints the leaves whose corners are
+// all within R. Every leaf is shorter than d' = R/10, so any leaf touching the
+// disc of radius R - d' lies within R: the painted area is between
+// pi (R - d')^2 and pi R^2.
+TEST(SpherePaint, DabAreaOnAFlatGridIsCloseToPiRSquared) {
+  for (double r : {0.5, 1.0, 2.0}) {
+    PaintedMesh mesh(test::flat_grid(10, 10.0));
+    mesh.paint_stroke(dab(Vec3(5.05, 4.93, 0), r, 1));
+    const double area = mesh.material_areas()[1];
+    const double d = 0.1 * r;
+    EXPECT_LE(area, M_PI * r * r) << r;
+    EXPECT_GE(area, M_PI * (r - d) * (r - d)) << r;
+  }
+}
+
+TEST(SpherePaint, SweptCapsuleLeavesNoGapsBetweenDistantSamples) {
+  PaintedMesh mesh(test::flat_grid(10, 10.0));
+  const double r = 0.5;
+  // Two samples 6 R apart in one stroke: the capsule between them is painted.
+  Stroke stroke{0, {sample_at(Vec3(2, 5, 0), r, 1), sample_at(Vec3(5, 5, 0), r, 1)}};
+  mesh.paint_stroke(stroke);
+  const SubdivisionForest& f = mesh.forest();
+  for (double x = 2.0; x <= 5.0; x += 0.25) {
+    // Grid cell (i, j) holds base triangles 2 (10 j + i) and 2 (10 j + i) + 1.
+    const Vec3 p(x + 0.013, 5.2, 0.0);
+    const int cell = 10 * 5 + static_cast<int>(p.x());
+    const bool lower = p.x() - std::floor(p.x()) > p.y() - 5.0;
+    const NodeId root = static_cast<NodeId>(2 * cell + (lower ? 0 : 1));
+    EXPECT_EQ(f.node(f.locate_leaf(root, p)).material, 1) << "gap at x = " << x;
+  }
+  // The painted area is that of the capsule, not two discs.
+  const double area = mesh.material_areas()[1];
+  const double capsule = M_PI * r * r + 2 * r * 3.0;
+  EXPECT_GT(area, 0.85 * capsule);
+  EXPECT_LE(area, capsule + 1e-9);
+}
+
+TEST(SpherePaint, PaintingWithBaseMaterialErases) {
+  PaintedMesh mesh(test::flat_grid(6, 6.0));
+  mesh.paint_stroke(dab(Vec3(3, 3, 0), 1.0, 2));
+  const double painted = mesh.material_areas()[2];
+  ASSERT_GT(painted, 2.0);
+  mesh.paint_stroke(dab(Vec3(3, 3, 0), 1.5, 0));
+  EXPECT_EQ(mesh.material_areas()[2], 0.0);
+  EXPECT_NEAR(mesh.material_areas()[0], 36.0, 1e-9);
+  // Merge-back returned the grid to its original triangles.
+  EXPECT_EQ(mesh.forest().leaf_count(), 72u);
+}
+
+TEST(SpherePaint, SampleOutOfContactPaintsNothing) {
+  PaintedMesh mesh(test::flat_grid(6, 6.0));
+  const SampleResult r = mesh.paint_stroke(dab(Vec3(3, 3, 2.0), 1.0, 2));
+  EXPECT_FALSE(r.contact);
+  EXPECT_EQ(mesh.material_areas()[2], 0.0);
+  EXPECT_EQ(mesh.forest().leaf_count(), 72u);
+}
+
+}  // namespace
+}  // namespace shotpaint
