@@ -50,14 +50,14 @@ def main():
     lo, hi = points.min(axis=0), points.max(axis=0)
     path = np.linspace(lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo), 60)
     samples = [points[np.argmin(np.linalg.norm(points - p, axis=1))] for p in path]
-    colours = np.random.default_rng(1).random((16, 3)).astype(np.float32)
+    colors = np.random.default_rng(1).random((16, 3)).astype(np.float32)
     times = {name: [] for name in variants}
     for _ in range(3):
         for name, module in variants.items():
             painting = shotpaint.Painting(points, triangles)
             painting.track_changes()
             overlay = module.PaintOverlay()
-            overlay.rebuild(painting, colours)
+            overlay.rebuild(painting, colors)
             painting.changed_triangles()
             radius = 0.02 * painting.diagonal
             painting.begin_stroke()

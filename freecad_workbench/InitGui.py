@@ -46,4 +46,19 @@ class ShotpaintWorkbench(Workbench):  # noqa: F821 (Workbench is FreeCAD's, in s
         return "Gui::PythonWorkbench"
 
 
+def _shotpaint_show_painted_parts():
+    # The document layer (shotpaint_freecad.document) imports nothing from the
+    # GUI; the GUI hands it the view provider here, at start-up, so painted
+    # parts show even before the workbench is first chosen.
+    def attach(view_object):
+        from shotpaint_freecad import view_provider
+        view_provider.ViewProviderPaintedPart(view_object)
+    try:
+        from shotpaint_freecad import view_hook
+    except Exception:  # reported by Init.py's install check and by Initialize
+        return
+    view_hook.set_view_provider_factory(attach)
+
+
+_shotpaint_show_painted_parts()
 Gui.addWorkbench(ShotpaintWorkbench())  # noqa: F821

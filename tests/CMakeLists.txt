@@ -100,6 +100,21 @@ if(SHOTPAINT_BUILD_EXPORT)
   add_subdirectory(cli/samples)
 endif()
 
+# The command line and the Python module split a part alike.
+if(TARGET shotpaint AND TARGET _shotpaint)
+  add_test(NAME split_parity_tests
+    COMMAND /usr/bin/python3 -m unittest -v test_split_parity
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  set_tests_properties(split_parity_tests PROPERTIES
+    ENVIRONMENT "SHOTPAINT_BIN=$<TARGET_FILE:shotpaint>;PYTHONPATH=${SHOTPAINT_PYTHON_DIR}"
+    TIMEOUT 600)
+endif()
+
+# The workbench's import layers, read from its sources (no FreeCAD needed).
+add_test(NAME workbench_layer_tests
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+          ${CMAKE_CURRENT_SOURCE_DIR}/freecad_workbench/test_import_layers.py)
+
 # The Python module's tests, with the Python FreeCAD uses.
 if(TARGET _shotpaint)
   add_test(NAME plugin_tests

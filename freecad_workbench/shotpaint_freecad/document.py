@@ -15,7 +15,7 @@ import FreeCAD as App
 
 import shotpaint
 
-from . import palette, storage
+from . import palette, storage, view_hook
 
 TYPE = "Shotpaint::PaintedPart"
 CAD_EXTENSIONS = (".step", ".stp", ".iges", ".igs", ".brep", ".brp")
@@ -120,7 +120,7 @@ def _add_properties(obj):
     palette.add_properties(obj)
     obj.addProperty("App::PropertyEnumeration", "SplitMode", group,
                     "skin: a skin under each painted region; cut: cut along the boundaries")
-    obj.SplitMode = ["skin", "cut"]
+    obj.SplitMode = list(shotpaint.SPLIT_MODES)
     obj.addProperty("App::PropertyLength", "SkinThickness", group, "The skin's thickness")
     obj.addProperty("App::PropertyVector", "CutDirection", group,
                     "The cut's sweep direction; zero: each region's mean normal")
@@ -136,11 +136,13 @@ def _add_properties(obj):
 
 
 def _attach_view_provider(obj):
-    if not App.GuiUp or obj.ViewObject is None:
+    # The GUI hands over its view provider through view_hook (InitGui.py sets
+    # it), so the document layer imports nothing from the GUI.
+    factory = view_hook.view_provider_factory()
+    if not App.GuiUp or obj.ViewObject is None or factory is None:
         return
     try:
-        from . import view_provider
-        view_provider.ViewProviderPaintedPart(obj.ViewObject)
+        factory(obj.ViewObject)
     except Exception as e:  # the display must never stop the document from loading
         App.Console.PrintError(f"Shotpaint: cannot show {obj.Label}: {e}\n")
 

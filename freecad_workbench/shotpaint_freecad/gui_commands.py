@@ -8,13 +8,7 @@ import FreeCAD
 import FreeCADGui as Gui
 
 from . import document
-from .view_provider import icon_path
-
-
-def report_error(what, exc):
-    """One sentence in the report view: what failed and why."""
-    reason = str(exc).strip().rstrip(".") or type(exc).__name__
-    FreeCAD.Console.PrintError(f"Shotpaint: {what}: {reason}.\n")
+from .gui_common import icon_path, report_error
 
 
 def painted_parts(doc=None):

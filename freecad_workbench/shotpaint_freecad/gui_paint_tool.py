@@ -21,7 +21,7 @@ import FreeCADGui as Gui
 from pivy import coin
 from PySide2 import QtCore, QtWidgets
 
-from . import document
+from . import document, palette
 
 WHEEL_STEP = 1.1          # radius factor per wheel notch
 OCCLUSION_SLACK = 5e-3    # of the diagonal: an object nearer than the part by less hides nothing
@@ -394,8 +394,7 @@ class PaintTool:
         if point is None:
             self.vp.cursor.hide()
             return
-        from .view_provider import colour_table
-        rgb = colour_table(self.obj)[self.material]
+        rgb = palette.color_table(self.obj)[self.material]
         self.vp.cursor.show(point, self.radius, rgb)
 
     # -- event handlers ---------------------------------------------------

@@ -9,7 +9,7 @@ import FreeCADGui as Gui
 from PySide2 import QtCore, QtGui, QtWidgets
 
 from . import document, gui_paint_tool, palette, results
-from .gui_commands import report_error
+from .gui_common import report_error
 
 DIRECTIONS = (("Each region's mean normal", None), ("+X", (1, 0, 0)), ("-X", (-1, 0, 0)),
               ("+Y", (0, 1, 0)), ("-Y", (0, -1, 0)), ("+Z", (0, 0, 1)), ("-Z", (0, 0, -1)))
@@ -94,7 +94,7 @@ class PaintPanel(_Panel):
         self.layout.addWidget(self.palette)
         row = QtWidgets.QHBoxLayout()
         for text, slot in (("Add", self._add), ("Rename...", self._rename),
-                           ("Colour...", self._recolour)):
+                           ("Colour...", self._recolor)):
             row.addWidget(self._button(text, slot))
         self.layout.addLayout(row)
         diagonal = document.painting_of(obj).diagonal
@@ -147,7 +147,7 @@ class PaintPanel(_Panel):
         entry = palette.add_material(self.obj)
         palette.set_active_material(self.obj, entry["id"])
         self._fill_palette()
-        self.obj.ViewObject.Proxy.recolour()
+        self.obj.ViewObject.Proxy.recolor()
 
     def _rename(self):
         mid = self._selected_id()
@@ -157,14 +157,14 @@ class PaintPanel(_Panel):
             palette.set_material(self.obj, mid, name=name.strip())
             self._fill_palette()
 
-    def _recolour(self):
+    def _recolor(self):
         mid = self._selected_id()
-        colour = QtWidgets.QColorDialog.getColor(
+        color = QtWidgets.QColorDialog.getColor(
             QtGui.QColor(palette.material(self.obj, mid)["color"]), self.form)
-        if colour.isValid():
-            palette.set_material(self.obj, mid, color=colour.name())
+        if color.isValid():
+            palette.set_material(self.obj, mid, color=color.name())
             self._fill_palette()
-            self.obj.ViewObject.Proxy.recolour()
+            self.obj.ViewObject.Proxy.recolor()
 
     def _radius_changed(self, value):
         self.obj.Radius = value

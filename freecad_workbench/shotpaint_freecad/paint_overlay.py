@@ -66,7 +66,7 @@ class _Chunk:
         parent.addChild(self.sep)
         # pivy looks a field up by name on every attribute access: keep them.
         self.f_point, self.f_normal = self.coords.point, self.normals.vector
-        self.f_colour, self.f_index = self.material.diffuseColor, self.faces.coordIndex
+        self.f_color, self.f_index = self.material.diffuseColor, self.faces.coordIndex
 
     def fill(self, xyz, nrm, rgb, mats):
         """Replace everything: one slot per leaf, in the given order."""
@@ -77,8 +77,8 @@ class _Chunk:
         self.f_point.setValues(0, n * 3, xyz[:n * 3])
         self.f_normal.setNum(n)
         self.f_normal.setValues(0, n, nrm[:n])
-        self.f_colour.setNum(n)
-        self.f_colour.setValues(0, n, rgb[:n])
+        self.f_color.setNum(n)
+        self.f_color.setValues(0, n, rgb[:n])
         self._set_face_index(0, n)
 
     def _set_face_index(self, first, end):
@@ -105,7 +105,7 @@ class _Chunk:
         """Send the dirty slots to Coin: `dirty` holds one array of slot indices
         per field (points, normals, colours); slots past first_new (new ones)
         go up in every field."""
-        fields = (self.f_point, self.f_normal, self.f_colour)
+        fields = (self.f_point, self.f_normal, self.f_color)
         values = (self.xyz.reshape(-1, 9), self.nrm, self.rgb)
         widths = (3, 1, 1)  # values per slot in each field
         for f in fields:
@@ -114,7 +114,7 @@ class _Chunk:
         if grown:
             self.f_point.setNum(self.used * 3)
             self.f_normal.setNum(self.used)
-            self.f_colour.setNum(self.used)
+            self.f_color.setNum(self.used)
             fresh = np.arange(first_new, self.used)
             dirty = [np.union1d(d, fresh) for d in dirty]
         calls = 0
@@ -208,11 +208,11 @@ class PaintOverlay:
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
         return n.astype(np.float32)
 
-    def rebuild(self, painting, colours):
+    def rebuild(self, painting, colors):
         """Show the whole painting again (after undo, redo, restore or replace)."""
         if painting is not self.painting:
             self._set_base(painting)
-        self.colours = colours
+        self.colors = colors
         leaves = painting.leaves()
         base_of = np.asarray(leaves["base_of"], dtype=np.int64)
         order = np.argsort(self.rank[base_of], kind="stable")
@@ -228,7 +228,7 @@ class PaintOverlay:
         for c, chunk in enumerate(self.chunks):
             a, b = bounds[c], bounds[c + 1]
             chunk.fill(corners[a:b].reshape(-1, 3).astype(np.float32), nrm[a:b],
-                       colours[mats[a:b]], mats[a:b].astype(np.int16))
+                       colors[mats[a:b]], mats[a:b].astype(np.int16))
         # A base's run starts where its first leaf landed in its chunk.
         pos = np.arange(len(base_of)) - bounds[leaf_chunk]
         firsts = np.r_[True, base_of[1:] != base_of[:-1]]
@@ -278,7 +278,7 @@ class PaintOverlay:
             chunk.xyz.reshape(-1, 3, 3)[slots] = corners[mine]
             chunk.nrm[slots] = nrm[mine]
             chunk.slot_material[slots] = mats[mine]
-            chunk.rgb[slots] = self.colours[mats[mine]]
+            chunk.rgb[slots] = self.colors[mats[mine]]
             after = (chunk.xyz.reshape(-1, 9)[touched], chunk.nrm[touched], chunk.rgb[touched])
             dirty = [touched[np.any(x != y, axis=1)] for x, y in zip(before, after)]
             runs += chunk.upload(dirty, first_new)
@@ -289,18 +289,18 @@ class PaintOverlay:
     def _collapse(self, chunk, slots, owners):
         chunk.xyz.reshape(-1, 3, 3)[slots] = self.base_a[owners][:, None, :]
         chunk.slot_material[slots] = 0
-        chunk.rgb[slots] = self.colours[0]
+        chunk.rgb[slots] = self.colors[0]
 
     def wasteful(self):
         """True when collapsed slots outnumber the leaves' runs (time to pack)."""
         return self.used > 2 * max(int(self.cap.sum()), 1)
 
-    def recolour(self, colours):
+    def recolor(self, colors):
         """New palette colours: rewrite the colour of every face (rare)."""
-        self.colours = colours
+        self.colors = colors
         for chunk in self.chunks:
-            chunk.rgb[:chunk.used] = colours[chunk.slot_material[:chunk.used]]
-            chunk.f_colour.setValues(0, chunk.used, chunk.rgb[:chunk.used])
+            chunk.rgb[:chunk.used] = colors[chunk.slot_material[:chunk.used]]
+            chunk.f_color.setValues(0, chunk.used, chunk.rgb[:chunk.used])
 
     def face_materials(self):
         """Material of each live face, all chunks (for tests)."""

@@ -1,24 +1,27 @@
 """The material palette of a painted part, kept in the document.
 
-The kernel has fifteen materials, 0..14: 0 is the base (painting with it
-erases), 1..14 are paints. A painted part's palette lists the ones the
-designer uses, each with a name and a "#rrggbb" colour, as JSON in the
-hidden string property ``Palette``; ``ActiveMaterial`` is the one the brush
-paints with.
+A painting is kept in the document in the painted 3MF's encoding, so a
+palette holds the materials that carries, shotpaint.MATERIALS_IN_3MF of them
+(0..14): 0 is the base (painting with it erases), the rest are paints. A
+painted part's palette lists the ones the designer uses, each with a name and
+a "#rrggbb" colour, as JSON in the hidden string property ``Palette``;
+``ActiveMaterial`` is the one the brush paints with.
 """
 
 import json
 import re
 
+import numpy as np
+
 import FreeCAD as App
 
-MATERIAL_COUNT = 15
+import shotpaint
 
-# The kernel's default colours (geometry/src/materials.cpp), so a palette
-# entry nobody renamed looks the same here as in the kernel's reports.
-DEFAULT_COLORS = (
-    "#808080", "#d62728", "#1f5fd0", "#2ca02c", "#ffd800", "#7a1fc0", "#17c3d6", "#ff7000",
-    "#f06ebe", "#7b4a26", "#a8c21a", "#0b1f66", "#00e08a", "#ffffff", "#000000")
+MATERIAL_COUNT = shotpaint.MATERIALS_IN_3MF
+
+# The kernel's default colours, so a palette entry nobody renamed looks the
+# same here as in the kernel's reports and files.
+DEFAULT_COLORS = tuple(m["color"] for m in shotpaint.default_materials())[:MATERIAL_COUNT]
 
 # A new painted part starts with the base and this many paints.
 INITIAL_PAINTS = 4
@@ -130,6 +133,17 @@ def set_active_material(obj, material_id):
     if material_id not in {m["id"] for m in materials_of(obj)}:
         set_material(obj, material_id)
     obj.ActiveMaterial = material_id
+
+
+def color_table(obj):
+    """A (shotpaint.MATERIAL_COUNT, 3) float32 table of material colours, 0..1,
+    from the object's palette (0.8 grey where it names none)."""
+    table = np.full((shotpaint.MATERIAL_COUNT, 3), 0.8, dtype=np.float32)
+    for entry in materials_of(obj):
+        mid = int(entry["id"])
+        if 0 <= mid < len(table):
+            table[mid] = color_tuple(entry["color"])
+    return table
 
 
 def color_tuple(color):

@@ -19,7 +19,7 @@ import shotpaint
 
 from . import document, palette
 
-SPLIT_MODES = ("skin", "cut")
+SPLIT_MODES = shotpaint.SPLIT_MODES  # the kernel's names, in its order
 
 
 class ResultError(shotpaint.InvalidInputError):
@@ -126,9 +126,8 @@ def repainted_meshes(obj, spacing=0.0, crease_angle_deg=45.0):
 # ---- Split ----------------------------------------------------------------------
 
 def _settings(obj, mode, thickness, direction):
+    # The mode's name is checked where it is parsed, by the kernel's split.
     mode = obj.SplitMode if mode is None else mode
-    if mode not in SPLIT_MODES:
-        raise ResultError(f"mode must be skin or cut, got {mode!r}")
     thickness = float(obj.SkinThickness.Value if thickness is None else thickness)
     if direction is None:
         d = obj.CutDirection

@@ -3,32 +3,14 @@ face (paint_overlay.PaintOverlay, updated per sample with only what changed;
 rebuilt on undo, redo, restore and replace), the sphere cursor and the trim
 tool's drawn line."""
 
-import os
-
-import numpy as np
 import FreeCAD
 from pivy import coin
 
-from . import document, palette
+from . import document, gui_commands, gui_paint_tool, palette
+from .gui_common import icon_path
 from .paint_overlay import PaintOverlay
 
-ICON_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "icons")
-
 CURSOR_TRANSPARENCY = 0.6
-
-
-def icon_path(name):
-    return os.path.join(ICON_DIR, name)
-
-
-def colour_table(obj):
-    """A (16, 3) float32 table of material colours, 0..1, from the object's palette."""
-    table = np.full((16, 3), 0.8, dtype=np.float32)
-    for entry in document.materials_of(obj):
-        mid = int(entry["id"])
-        if 0 <= mid < len(table):
-            table[mid] = palette.color_tuple(entry["color"])
-    return table
 
 
 class SphereCursor:
@@ -151,17 +133,14 @@ class ViewProviderPaintedPart:
     def setEdit(self, vobj, mode=0):
         if mode != 0:
             return None
-        from . import gui_commands
         gui_commands.start_paint_tool(vobj.Object)
         return True
 
     def unsetEdit(self, vobj, mode=0):
-        from . import gui_paint_tool
         gui_paint_tool.stop_active_tool()
         return True
 
     def doubleClicked(self, vobj):
-        from . import gui_commands
         gui_commands.start_paint_tool(vobj.Object)
         return True
 
@@ -193,7 +172,7 @@ class ViewProviderPaintedPart:
                 return
             if hasattr(painting, "changed_triangles"):
                 painting.changed_triangles()  # drop what the rebuild already shows
-            self.overlay.rebuild(painting, colour_table(self.Object))
+            self.overlay.rebuild(painting, palette.color_table(self.Object))
         except Exception as exc:
             if quiet:
                 return
@@ -212,9 +191,9 @@ class ViewProviderPaintedPart:
             return
         self.overlay.update(painting.changed_triangles())
 
-    def recolour(self):
+    def recolor(self):
         try:
-            self.overlay.recolour(colour_table(self.Object))
+            self.overlay.recolor(palette.color_table(self.Object))
         except Exception as exc:
             FreeCAD.Console.PrintError(f"Shotpaint: cannot recolour {self.Object.Label}: {exc}\n")
 
@@ -227,7 +206,7 @@ class ViewProviderPaintedPart:
                 if self.overlay.painting is not None and self.overlay.wasteful():
                     self.refresh()  # pack the runs between strokes, never during one
             elif kind == "palette":
-                self.recolour()
+                self.recolor()
             else:
                 self.refresh()
         except Exception as exc:

@@ -14,6 +14,12 @@ MATERIAL_COUNT = _shotpaint.MATERIAL_COUNT
 MATERIALS_IN_3MF = _shotpaint.MATERIALS_IN_3MF
 
 
+def default_materials():
+    """The kernel's MATERIAL_COUNT materials before any are named: a list of
+    dicts ``{"id", "name", "color": "#rrggbb"}`` ("Base", "Paint 1", ...)."""
+    return _shotpaint.default_materials()
+
+
 def _material(material):
     if isinstance(material, bool) or not isinstance(material, numbers.Integral):
         raise _shotpaint.InvalidInputError(f"material must be an integer, got {material!r}")

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.h"
+#include "material_lists.h"
 #include "shotpaint/export/split/split_options.h"
 #include "shotpaint/geometry/types.h"
 
@@ -13,6 +14,8 @@ PYBIND11_MODULE(_shotpaint, m) {
   m.attr("MATERIAL_COUNT") = shotpaint::kMaterialCount;
   m.attr("MATERIALS_IN_3MF") = shotpaint::kMaterialsIn3mf;
   m.attr("SPLIT_MODES") = pybind11::tuple(pybind11::cast(shotpaint::split_mode_names()));
+  m.def("default_materials", [] { return shotpaint::python::to_list(shotpaint::MaterialTable{}); },
+        "The kernel's materials before any are named: dicts id, name, color.");
   shotpaint::python::bind_errors(m);
   shotpaint::python::bind_meshes(m);
   shotpaint::python::bind_painting(m);

@@ -39,10 +39,10 @@ def read_png(path):
         elif kind == b"IDAT":
             idat += body
         at += 12 + length
-    width, height, depth, colour_type = header[:4]
-    if depth != 8 or colour_type not in (2, 6):
-        raise ValueError("%s: colour type %d, depth %d not handled" % (path, colour_type, depth))
-    channels = 3 if colour_type == 2 else 4
+    width, height, depth, color_type = header[:4]
+    if depth != 8 or color_type not in (2, 6):
+        raise ValueError("%s: colour type %d, depth %d not handled" % (path, color_type, depth))
+    channels = 3 if color_type == 2 else 4
     raw = zlib.decompress(idat)
     stride = width * channels
     rows, previous = [], bytearray(stride)

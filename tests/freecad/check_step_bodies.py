@@ -26,7 +26,7 @@ import FreeCAD
 IMPORT_PREFERENCES = "User parameter:BaseApp/Preferences/Mod/Import"
 
 
-def colour(c):
+def color(c):
     return [float(c[0]), float(c[1]), float(c[2])]
 
 
@@ -43,8 +43,8 @@ def describe(obj, gui):
     }
     view = obj.ViewObject if gui else None
     if view is not None and hasattr(view, "ShapeColor"):
-        entry["ShapeColor"] = colour(view.ShapeColor)
-        entry["DiffuseColors"] = sorted({tuple(colour(c)) for c in view.DiffuseColor})
+        entry["ShapeColor"] = color(view.ShapeColor)
+        entry["DiffuseColors"] = sorted({tuple(color(c)) for c in view.DiffuseColor})
     return entry
 
 

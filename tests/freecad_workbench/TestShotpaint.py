@@ -248,7 +248,7 @@ class TestPaint(Case):
         self.doc.redo()
         self.assertSamePainting(painted, painting)  # without the unfinished stroke
 
-    def test_the_palette_adds_renames_and_recolours(self):
+    def test_the_palette_adds_renames_and_recolors(self):
         obj = self.box_part()
         added = palette.add_material(obj, name="TPE grip", color="#2060C0")
         self.assertEqual(added, {"id": 5, "name": "TPE grip", "color": "#2060c0"})
@@ -427,8 +427,12 @@ class TestResults(Case):
         bodies = results.split(obj, mode="cut", direction=(0, 0, 1))
         self.assertGreaterEqual(len(bodies), 2)
         self.assertTrue(all(b.Shape.isValid() and len(b.Shape.Solids) == 1 for b in bodies))
+        # The split's own check integrates accurately; FreeCAD's Shape.Volume
+        # is a quick rule, off by up to ~1e-4 on the cut's B-spline walls
+        # (6.2e-5 here, docs/molding_split.md).
+        self.assertLess(json.loads(obj.SplitReport)["volume_sum_error"], 1e-6)
         total = sum(b.Shape.Volume for b in bodies)
-        self.assertAlmostEqual(total / (80 * 40 * 20), 1.0, places=4)
+        self.assertAlmostEqual(total / (80 * 40 * 20), 1.0, delta=2e-4)
         self.assertEqual(obj.SplitMode, "cut")
         again = results.split(obj)  # the stored settings, replacing the bodies
         self.assertEqual(len(obj.BodyGroup.Group), len(again))

@@ -196,7 +196,9 @@ class TestShotpaintGui(unittest.TestCase):
         # The picture shows what the kernel holds: overlay areas per material.
         xyz = overlay.coin_face_corners()
         face_area = 0.5 * np.linalg.norm(np.cross(xyz[:, 1] - xyz[:, 0], xyz[:, 2] - xyz[:, 0]), axis=1)
-        shown = np.bincount(overlay.face_materials(), weights=face_area, minlength=16)
+        import shotpaint
+        shown = np.bincount(overlay.face_materials(), weights=face_area,
+                            minlength=shotpaint.MATERIAL_COUNT)
         self.assertTrue(np.allclose(shown[:15], areas[:15], rtol=1e-4, atol=1e-12))
         # Each sample updated the overlay piecewise; nothing rebuilt it during the stroke.
         self.assertGreaterEqual(piecewise[0], len(latencies))

@@ -27,7 +27,7 @@ TEST(MaterialsDefaults, BaseIsGreyAndIdsMatchSlots) {
   for (int id = 0; id < kMaterialCount; ++id) EXPECT_EQ(table.all()[id].id, id);
 }
 
-TEST(MaterialsDefaults, NamesAndColoursAreDistinct) {
+TEST(MaterialsDefaults, NamesAndColorsAreDistinct) {
   const MaterialTable table;
   std::set<std::string> names;
   for (const MaterialInfo& info : table.all()) {

@@ -45,7 +45,7 @@ def test_a_painted_box_splits_into_a_skin_and_a_substrate_freecad_accepts(Part, 
     steps = []
     split = part.split(painting, materials=[{"id": 1, "name": "TPE grip", "color": "#2060c0"}],
                        thickness=2.0, on_step=steps.append)
-    assert steps and steps[0] == "tracing and smoothing the boundaries"
+    assert steps[:2] == ["filtering sharp corners", "tracing and smoothing the boundaries"]
     report = split.report()
     assert [b["material"] for b in report["bodies"]][1] == "TPE grip"
     assert report["volume_sum_error"] < 1e-9

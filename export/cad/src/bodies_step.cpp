@@ -65,8 +65,8 @@ class XcafDocument {
   Handle(TDocStd_Document) doc_;
 };
 
-std::optional<Rgb> display_colour(const BrepBodyInfo& info) {
-  if (info.colour) return info.colour;
+std::optional<Rgb> display_color(const BrepBodyInfo& info) {
+  if (info.color) return info.color;
   if (info.material) {
     const auto& c = info.material->rgb;
     return Rgb{c[0] / 255.0, c[1] / 255.0, c[2] / 255.0};
@@ -76,9 +76,9 @@ std::optional<Rgb> display_colour(const BrepBodyInfo& info) {
 
 // Quantity_Color throws on components outside [0, 1]; saying which body is
 // wrong, before any file is opened, is the clearer failure.
-void require_valid_colours(const std::filesystem::path& path, const BrepPart::Impl& part) {
+void require_valid_colors(const std::filesystem::path& path, const BrepPart::Impl& part) {
   for (std::size_t i = 0; i < part.bodies.size(); ++i) {
-    const auto& c = part.bodies[i].colour;
+    const auto& c = part.bodies[i].color;
     const auto ok = [](double v) { return v >= 0.0 && v <= 1.0; };  // false for NaN
     if (c && !(ok(c->r) && ok(c->g) && ok(c->b))) {
       throw InvalidInputError(path.string() + ": body " + std::to_string(i + 1) + " (" +
@@ -96,20 +96,20 @@ std::string body_name(const BrepBodyInfo& info, int index) {
 
 void fill_document(const Handle(TDocStd_Document) & doc, const BrepPart::Impl& part) {
   const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-  const Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+  const Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
   const Handle(XCAFDoc_MaterialTool) materials = XCAFDoc_DocumentTool::MaterialTool(doc->Main());
   for (int s = 1; s <= part.solids.Extent(); ++s) {
     const BrepBodyInfo& info = part.bodies[static_cast<std::size_t>(s - 1)];
     const TDF_Label label = shapes->AddShape(part.solids(s), Standard_False);
     TDataStd_Name::Set(label,
                        TCollection_ExtendedString(body_name(info, s).c_str(), Standard_True));
-    if (const auto c = display_colour(info)) {
+    if (const auto c = display_color(info)) {
       // Display colours are sRGB. OCCT 7.6 keeps colours linear and its STEP
       // and IGES writers encode them as sRGB, so saying sRGB here puts our very
       // numbers in the file, which is how FreeCAD (and OCCT's viewer) read them.
-      const Quantity_Color colour(c->r, c->g, c->b, Quantity_TOC_sRGB);
-      colours->SetColor(label, colour, XCAFDoc_ColorGen);
-      colours->SetColor(label, colour, XCAFDoc_ColorSurf);
+      const Quantity_Color color(c->r, c->g, c->b, Quantity_TOC_sRGB);
+      colors->SetColor(label, color, XCAFDoc_ColorGen);
+      colors->SetColor(label, color, XCAFDoc_ColorSurf);
     }
     if (info.material) {
       // A molding material's density is not something a painting knows. The
@@ -165,7 +165,7 @@ void write_bodies_cad(const std::filesystem::path& path, const BrepPart& bodies,
     throw InvalidInputError(path.string() + ": the part holds no solid to write (" +
                             std::to_string(part.faces.Extent()) + " faces)");
   }
-  require_valid_colours(path, part);
+  require_valid_colors(path, part);
   write_file_atomically(path, [&](const std::filesystem::path& temporary) {
     const occt::MutedConsole muted;
     try {

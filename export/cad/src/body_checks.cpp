@@ -241,8 +241,8 @@ ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<Topo
         if (w < 0.05 * thickness) continue;  // the outer face itself
         // The inner face is met nearly head-on; a side wall at a slant.
         BRepAdaptor_Surface hit(rays.Face(i));
-        BRepLProp_SLProps at(hit, rays.UParameter(i), rays.VParameter(i), 1, 1e-9);
-        if (!at.IsNormalDefined() || std::abs(at.Normal().Dot(outward)) < kHeadOn) continue;
+        BRepLProp_SLProps there(hit, rays.UParameter(i), rays.VParameter(i), 1, 1e-9);
+        if (!there.IsNormalDefined() || std::abs(there.Normal().Dot(outward)) < kHeadOn) continue;
         if (best < 0.0 || w < best) best = w;
       }
       if (best > 0.0) out.values.push_back(best);

@@ -45,7 +45,7 @@ void BrepPart::Impl::index() {
   TopExp::MapShapes(shape, TopAbs_FACE, faces);
   TopExp::MapShapes(shape, TopAbs_SOLID, solids);
   bodies.resize(static_cast<std::size_t>(solids.Extent()));
-  face_colours.resize(static_cast<std::size_t>(faces.Extent()));
+  face_colors.resize(static_cast<std::size_t>(faces.Extent()));
 }
 
 BrepPart make_part(const TopoDS_Shape& shape) {
@@ -86,16 +86,16 @@ std::size_t BrepPart::solid_count() const { return static_cast<std::size_t>(impl
 std::size_t BrepPart::face_count() const { return static_cast<std::size_t>(impl_->faces.Extent()); }
 const std::vector<BrepBodyInfo>& BrepPart::bodies() const { return impl_->bodies; }
 
-std::optional<Rgb> BrepPart::face_colour(std::size_t face) const {
-  if (face >= impl_->face_colours.size()) {
+std::optional<Rgb> BrepPart::face_color(std::size_t face) const {
+  if (face >= impl_->face_colors.size()) {
     throw InvalidInputError("face " + std::to_string(face) + " of a part with " +
-                            std::to_string(impl_->face_colours.size()) + " faces");
+                            std::to_string(impl_->face_colors.size()) + " faces");
   }
-  if (impl_->face_colours[face]) return impl_->face_colours[face];
+  if (impl_->face_colors[face]) return impl_->face_colors[face];
   const TopoDS_Shape& f = impl_->faces(static_cast<int>(face) + 1);
   for (int s = 1; s <= impl_->solids.Extent(); ++s) {
     for (TopExp_Explorer e(impl_->solids(s), TopAbs_FACE); e.More(); e.Next()) {
-      if (e.Current().IsSame(f)) return impl_->bodies[static_cast<std::size_t>(s - 1)].colour;
+      if (e.Current().IsSame(f)) return impl_->bodies[static_cast<std::size_t>(s - 1)].color;
     }
   }
   return std::nullopt;
@@ -134,7 +134,7 @@ Box3 BrepPart::bounds() const {
 
 namespace {
 
-std::optional<Rgb> colour_of(const Handle(XCAFDoc_ColorTool) & tool, const TopoDS_Shape& s) {
+std::optional<Rgb> color_of(const Handle(XCAFDoc_ColorTool) & tool, const TopoDS_Shape& s) {
   Quantity_Color c;
   if (tool->GetColor(s, XCAFDoc_ColorSurf, c) || tool->GetColor(s, XCAFDoc_ColorGen, c)) {
     // OCCT 7.6 keeps colours linear and reads the file's values as sRGB;
@@ -178,7 +178,7 @@ BrepPart read_with_xcaf(const std::filesystem::path& file, const char* format) {
                      std::string("the ") + format + " translator could not build any shape");
   }
   const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-  const Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+  const Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
   TDF_LabelSequence free;
   shapes->GetFreeShapes(free);
   BRep_Builder builder;
@@ -199,10 +199,10 @@ BrepPart read_with_xcaf(const std::filesystem::path& file, const char* format) {
   for (int s = 1; s <= impl->solids.Extent(); ++s) {
     BrepBodyInfo& body = impl->bodies[static_cast<std::size_t>(s - 1)];
     body.name = name_of(shapes, impl->solids(s));
-    body.colour = colour_of(colours, impl->solids(s));
+    body.color = color_of(colors, impl->solids(s));
   }
   for (int f = 1; f <= impl->faces.Extent(); ++f) {
-    impl->face_colours[static_cast<std::size_t>(f - 1)] = colour_of(colours, impl->faces(f));
+    impl->face_colors[static_cast<std::size_t>(f - 1)] = color_of(colors, impl->faces(f));
   }
   return BrepPart(std::move(impl));
 }

@@ -17,7 +17,7 @@ struct BrepPart::Impl {
   TopTools_IndexedMapOfShape faces;   // 1-based, as OCCT's maps are
   TopTools_IndexedMapOfShape solids;  // 1-based
   std::vector<BrepBodyInfo> bodies;   // one per solid, same order
-  std::vector<std::optional<Rgb>> face_colours;  // one per face, 0-based
+  std::vector<std::optional<Rgb>> face_colors;  // one per face, 0-based
   mutable std::optional<Box3> bounds;            // computed once, on first use
 
   // Fills the maps from `shape` and gives every solid and face an entry.

@@ -193,12 +193,12 @@ pugi::xml_node append_3mf_base_materials(pugi::xml_node resources, const char* i
   pugi::xml_node group = resources.append_child("basematerials");
   group.append_attribute("id") = id;
   for (const MaterialInfo& info : materials) {
-    char colour[16];
-    std::snprintf(colour, sizeof colour, with_alpha ? "#%02X%02X%02XFF" : "#%02X%02X%02X",
+    char color[16];
+    std::snprintf(color, sizeof color, with_alpha ? "#%02X%02X%02XFF" : "#%02X%02X%02X",
                   info.rgb[0], info.rgb[1], info.rgb[2]);
     pugi::xml_node base = group.append_child("base");
     base.append_attribute("name") = info.name.c_str();
-    base.append_attribute("displaycolor") = colour;
+    base.append_attribute("displaycolor") = color;
   }
   return group;
 }

@@ -49,7 +49,7 @@ double volume_of(const TopoDS_Shape& solid) {
 // What the test wrote for one body: the values a reader must find again.
 struct Expected {
   std::string name;
-  Rgb colour;
+  Rgb color;
   double volume;
 };
 
@@ -76,7 +76,7 @@ Bodies three_bodies() {
   infos[1].material = tpe;
   infos[2].name = "marker";
   infos[2].material = tpu;
-  infos[2].colour = Rgb{0.9, 0.1, 0.3};
+  infos[2].color = Rgb{0.9, 0.1, 0.3};
   Bodies out{make_bodies(solids, infos), {}};
   out.expected = {
       {"substrate", {200 / 255.0, 200 / 255.0, 190 / 255.0}, 40.0 * 10.0 * 8.0},
@@ -88,7 +88,7 @@ Bodies three_bodies() {
 
 // Colours are display (sRGB) values on both sides: what a material's "#rrggbb"
 // means, what the files carry and what FreeCAD shows.
-void expect_colour(const std::optional<Rgb>& got, const Rgb& want, const std::string& body) {
+void expect_color(const std::optional<Rgb>& got, const Rgb& want, const std::string& body) {
   ASSERT_TRUE(got.has_value()) << body << " lost its colour";
   EXPECT_NEAR(got->r, want.r, 0.5 / 255.0) << body;
   EXPECT_NEAR(got->g, want.g, 0.5 / 255.0) << body;
@@ -105,7 +105,7 @@ class BodiesCad : public ::testing::TestWithParam<BodiesCadFormat> {
   std::string extension() const { return GetParam() == BodiesCadFormat::kStep ? ".step" : ".igs"; }
 };
 
-TEST_P(BodiesCad, ReadBackKeepsEverySolidWithItsNameColourAndVolume) {
+TEST_P(BodiesCad, ReadBackKeepsEverySolidWithItsNameColorAndVolume) {
   const fs::path folder = test::fresh_folder("bodies_step_roundtrip" + extension());
   const fs::path path = folder / ("bodies" + extension());
   const Bodies bodies = three_bodies();
@@ -117,7 +117,7 @@ TEST_P(BodiesCad, ReadBackKeepsEverySolidWithItsNameColourAndVolume) {
   for (std::size_t i = 0; i < bodies.expected.size(); ++i) {
     const Expected& want = bodies.expected[i];
     EXPECT_EQ(back.bodies()[i].name, want.name);
-    expect_colour(back.bodies()[i].colour, want.colour, want.name);
+    expect_color(back.bodies()[i].color, want.color, want.name);
     const double volume = volume_of(back.impl().solids(static_cast<int>(i) + 1));
     EXPECT_NEAR(volume, want.volume, 1e-6 * want.volume) << want.name;
   }
@@ -157,11 +157,11 @@ TEST_P(BodiesCad, UnwritableTargetsAreIoErrorsAndLeaveNothing) {
   EXPECT_EQ(test::entry_count(folder), 1u);  // only the folder in the way
 }
 
-TEST_P(BodiesCad, BadColourIsInvalidInputNamingTheBody) {
+TEST_P(BodiesCad, BadColorIsInvalidInputNamingTheBody) {
   const fs::path folder = test::fresh_folder("bodies_step_badcolour" + extension());
   std::vector<BrepBodyInfo> infos(2);
   infos[1].name = "grip";
-  infos[1].colour = Rgb{0.5, 1.5, 0.0};
+  infos[1].color = Rgb{0.5, 1.5, 0.0};
   const BrepPart part = make_bodies({BRepPrimAPI_MakeBox(1.0, 1.0, 1.0).Shape(),
                                      BRepPrimAPI_MakeBox(gp_Pnt(3, 0, 0), 1.0, 1.0, 1.0).Shape()},
                                     infos);
@@ -272,7 +272,7 @@ std::map<std::string, std::string> step_materials(const std::map<int, std::strin
   return out;
 }
 
-std::vector<Rgb> step_colours(const std::map<int, std::string>& e) {
+std::vector<Rgb> step_colors(const std::map<int, std::string>& e) {
   std::vector<Rgb> out;
   static const std::regex rgb(R"(COLOUR_RGB\('[^']*',([^,]+),([^,]+),([^)]+)\))");
   for (const auto& [id, text] : e) {
@@ -284,7 +284,7 @@ std::vector<Rgb> step_colours(const std::map<int, std::string>& e) {
 }
 
 // IGES colour definitions (entity 314): red, green, blue in percent.
-std::vector<Rgb> iges_colours(const std::string& text) {
+std::vector<Rgb> iges_colors(const std::string& text) {
   std::vector<Rgb> out;
   static const std::regex rgb(R"(^314,([^,]+),([^,]+),([^,;]+))");
   std::istringstream lines(text);
@@ -300,12 +300,12 @@ std::vector<Rgb> iges_colours(const std::string& text) {
 
 // The file carries the display colours themselves (sRGB, as FreeCAD reads
 // them), not OCCT's linear values.
-void expect_same_colours(std::vector<Rgb> got, const std::vector<Expected>& bodies) {
+void expect_same_colors(std::vector<Rgb> got, const std::vector<Expected>& bodies) {
   ASSERT_EQ(got.size(), bodies.size());
   for (const Expected& want : bodies) {
     const auto near = [&](const Rgb& c) {
-      return std::abs(c.r - want.colour.r) < 1e-6 && std::abs(c.g - want.colour.g) < 1e-6 &&
-             std::abs(c.b - want.colour.b) < 1e-6;
+      return std::abs(c.r - want.color.r) < 1e-6 && std::abs(c.g - want.color.g) < 1e-6 &&
+             std::abs(c.b - want.color.b) < 1e-6;
     };
     EXPECT_EQ(std::count_if(got.begin(), got.end(), near), 1) << want.name;
   }
@@ -323,7 +323,7 @@ TEST(BodiesCadStep, IsAp214WithEachMaterialNameOnItsOwnProduct) {
   EXPECT_EQ(step_materials(entities), want);
   // No density is known, so none is written (no empty density representation).
   EXPECT_EQ(text.find("'density'"), std::string::npos);
-  expect_same_colours(step_colours(entities), bodies.expected);
+  expect_same_colors(step_colors(entities), bodies.expected);
 }
 
 TEST(BodiesCadStep, UnnamedBodiesGetNumberedNamesAndBodiesWithoutMaterialNone) {
@@ -337,17 +337,17 @@ TEST(BodiesCadStep, UnnamedBodiesGetNumberedNamesAndBodiesWithoutMaterialNone) {
   const BrepPart back = read_brep_part(path);
   ASSERT_EQ(back.solid_count(), 2u);
   EXPECT_EQ(back.bodies()[0].name, "body 1");
-  EXPECT_FALSE(back.bodies()[0].colour.has_value());
+  EXPECT_FALSE(back.bodies()[0].color.has_value());
   EXPECT_EQ(back.bodies()[1].name, "grip");
   const std::map<std::string, std::string> want = {{"grip", "TPE"}};
   EXPECT_EQ(step_materials(step_entities(test::read_text(path))), want);
 }
 
-TEST(BodiesCadIges, ColourDefinitionsCarryTheDisplayColours) {
+TEST(BodiesCadIges, ColorDefinitionsCarryTheDisplayColors) {
   const fs::path path = test::fresh_folder("bodies_step_iges_colours") / "bodies.igs";
   const Bodies bodies = three_bodies();
   write_bodies_cad(path, bodies.part, BodiesCadOptions{BodiesCadFormat::kIges});
-  expect_same_colours(iges_colours(test::read_text(path)), bodies.expected);
+  expect_same_colors(iges_colors(test::read_text(path)), bodies.expected);
 }
 
 TEST(BodyMeshes, TwoTouchingBoxesGiveTwoClosedMeshesWithTheirExactVolumes) {
@@ -396,8 +396,7 @@ TEST(BodyMeshes, CurvedBodiesFollowTheDeflection) {
 
 // The real FreeCAD 0.20.2 (Debian's freecad package) importing what we wrote,
 // through tests/freecad/check_step_bodies.py, which reports back in JSON.
-const fs::path kFreecadScript =
-    fs::path(__FILE__).parent_path().parent_path() / "freecad" / "check_step_bodies.py";
+const fs::path kFreecadScript = SHOTPAINT_FREECAD_CHECK;
 
 bool executable(const char* path) { return ::access(path, X_OK) == 0; }
 
@@ -459,7 +458,8 @@ class BodiesCadFreeCad : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!executable("/usr/bin/freecadcmd")) GTEST_SKIP() << "FreeCAD (freecadcmd) is not installed";
-    if (!fs::exists(kFreecadScript)) GTEST_SKIP() << kFreecadScript << " is not beside the sources";
+    // Part of the sources: missing, it is a broken checkout, not a machine without FreeCAD.
+    ASSERT_TRUE(fs::exists(kFreecadScript)) << kFreecadScript;
   }
   void require_gui() {
     if (!executable("/usr/bin/freecad") ||
@@ -482,7 +482,7 @@ TEST_F(BodiesCadFreeCad, HeadlessImportGivesEveryBodyAsAValidNamedSolidOfItsVolu
 
 // With "Enable STEP Compound merge" off, each body is an object of its own,
 // shown in its colour.
-TEST_F(BodiesCadFreeCad, GuiShowsEveryBodyNamedAndInItsColour) {
+TEST_F(BodiesCadFreeCad, GuiShowsEveryBodyNamedAndInItsColor) {
   require_gui();
   if (IsSkipped()) return;
   const fs::path folder = test::fresh_folder("bodies_step_freecad_gui");
@@ -495,7 +495,7 @@ TEST_F(BodiesCadFreeCad, GuiShowsEveryBodyNamedAndInItsColour) {
   const auto objects = expect_bodies_arrived(report, bodies.expected);
   ASSERT_EQ(objects.size(), bodies.expected.size());
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    const Rgb& want = bodies.expected[i].colour;
+    const Rgb& want = bodies.expected[i].color;
     const auto shown = objects[i]["ShapeColor"].get<std::vector<double>>();
     ASSERT_EQ(shown.size(), 3u);
     // FreeCAD keeps colours as floats: 1/255 apart is another colour.

@@ -46,7 +46,7 @@ TEST(BrepPart, ReadsIgesAndBrepFiles) {
   EXPECT_NO_THROW(require_valid_solids(brep, "bottle.brep"));
 }
 
-TEST(BrepPart, KeepsNamesAndColoursWrittenByXcaf) {
+TEST(BrepPart, KeepsNamesAndColorsWrittenByXcaf) {
   // linkrods.step carries product names; every solid must have one.
   const BrepPart part = read_brep_part(kOcctData / "step" / "linkrods.step");
   ASSERT_GE(part.solid_count(), 1u);

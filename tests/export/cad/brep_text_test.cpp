@@ -40,7 +40,7 @@ TEST(BrepText, EachSolidCrossesOnItsOwn) {
 }
 
 TEST(BrepText, TextThatIsNotAShapeIsAParseError) {
-  for (const std::string bad : {std::string(), std::string("hello"),
+  for (const std::string& bad : {std::string(), std::string("hello"),
                                 std::string("DBRep_DrawableShape\n\nCASCADE Topology V1\nLocations 3\n")}) {
     EXPECT_THROW(part_from_brep_text(bad), ParseError) << bad;
   }

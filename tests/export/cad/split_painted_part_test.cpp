@@ -53,7 +53,7 @@ TEST(PaintingOnPart, APaintingSavedAndReadBackPasses) {
   write_painted_3mf(file, b.painting.forest(), MaterialTable{});
   Painted3mf read = read_painted_3mf(file);
   const PaintedMesh again(std::move(read.base));
-  EXPECT_NE(again.base().positions, b.mesh.mesh.positions);  // rounded in the file
+  EXPECT_EQ(again.base().positions, b.mesh.mesh.positions);  // shortest round-trip decimals
   EXPECT_NO_THROW(require_painting_on_part(again, b.mesh, "--paint p.3mf", "box.step"));
 }
 

@@ -276,7 +276,7 @@ TEST(Bodies3mf, ReadsTransformsUnitsAndRelationshipTarget) {
   EXPECT_EQ(back[0].mesh.positions[3], Vec3(10, 20, 40));
 }
 
-TEST(Bodies3mf, ReadsColourWithAlphaAndPindex) {
+TEST(Bodies3mf, ReadsColorWithAlphaAndPindex) {
   const std::vector<MeshBody> back = read_bodies_3mf(package_with_model("alpha", tetra_model()));
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].material.id, 2);
@@ -339,10 +339,10 @@ TEST(Bodies3mf, BrokenFilesGiveTypedErrorsNamingThePlace) {
                           R"(id="2" type="model")", R"(unit="furlong")")));
   EXPECT_NE(std::string(unit.what()).find("unknown unit \"furlong\""), std::string::npos);
 
-  std::string bad_colour = good;
-  bad_colour.replace(bad_colour.find("#A0b0C0FF"), 9, "blue");
-  const ParseError colour = expect_parse_error(package_with_model("colour", bad_colour));
-  EXPECT_EQ(colour.where(), "3D/3dmodel.model, basematerials 1 base 1");
+  std::string bad_color = good;
+  bad_color.replace(bad_color.find("#A0b0C0FF"), 9, "blue");
+  const ParseError color = expect_parse_error(package_with_model("colour", bad_color));
+  EXPECT_EQ(color.where(), "3D/3dmodel.model, basematerials 1 base 1");
 
   std::string no_build = good;
   no_build.replace(no_build.find("<item objectid=\"2\"/>"), 20, "");

@@ -159,7 +159,7 @@ std::string scene_text(const std::vector<RenderMesh>& meshes, const RenderOption
   return out.str();
 }
 
-RenderMesh one_colour(const TriangleMesh& mesh, const Vec3& offset = Vec3::Zero()) {
+RenderMesh one_color(const TriangleMesh& mesh, const Vec3& offset = Vec3::Zero()) {
   RenderMesh m;
   m.mesh = mesh;
   m.rgb = {180, 40, 30};
@@ -299,8 +299,8 @@ TEST(PovScene, CountsVerticesFacesAndTexturesAndDropsDegenerateTriangles) {
   EXPECT_NE(scene.find("background { color srgb <1,1,1> }"), std::string::npos);
 }
 
-TEST(PovScene, OneColourMeshHasOnePigmentAndNoTextureList) {
-  RenderMesh tet = one_colour(test::make_tetrahedron());
+TEST(PovScene, OneColorMeshHasOnePigmentAndNoTextureList) {
+  RenderMesh tet = one_color(test::make_tetrahedron());
   RenderOptions options;
   options.background = {10, 20, 30};
   const std::string scene = scene_text({tet}, options);
@@ -320,7 +320,7 @@ TEST(PovScene, OneColourMeshHasOnePigmentAndNoTextureList) {
 TEST(PovScene, OffsetsMoveMeshesApart) {
   const TriangleMesh box = test::make_box(Vec3(-1.0, 0.5, 2.0), Vec3(1.0, 1.0, 1.0));
   const Vec3 offset(5.0, -2.0, 0.25);
-  const std::vector<RenderMesh> input = {one_colour(box), one_colour(box, offset)};
+  const std::vector<RenderMesh> input = {one_color(box), one_color(box, offset)};
   const std::vector<ParsedMesh> meshes = parse_meshes(scene_text(input));
   ASSERT_EQ(meshes.size(), 2u);
   // Same mesh, same vertices; only the translate differs, by the scaled offset.
@@ -377,8 +377,8 @@ TEST(PovScene, CameraFramesTinyAndHugeMeshes) {
     RenderOptions options;
     options.width = c.width;
     options.height = c.height;
-    const std::vector<RenderMesh> input = {one_colour(test::make_box(c.origin, c.size)),
-                                           one_colour(test::make_tetrahedron(), c.origin + c.size)};
+    const std::vector<RenderMesh> input = {one_color(test::make_box(c.origin, c.size)),
+                                           one_color(test::make_tetrahedron(), c.origin + c.size)};
     // Scale the tetrahedron to the box's size so both matter for the framing.
     std::vector<RenderMesh> scaled = input;
     for (Vec3& p : scaled[1].mesh.positions) p *= c.size.norm();
@@ -394,7 +394,7 @@ TEST(PovScene, CameraFollowsViewDirectionAndUp) {
   options.view_direction = Vec3(0.3, 2.0, -0.4);
   options.up = Vec3(0.0, 1.0, 1.0);  // not perpendicular to the view direction
   const std::vector<RenderMesh> input = {
-      one_colour(test::make_box(Vec3::Zero(), Vec3(4.0, 1.0, 0.5)))};
+      one_color(test::make_box(Vec3::Zero(), Vec3(4.0, 1.0, 0.5)))};
   expect_framed(scene_text(input, options), options);
 }
 
@@ -411,7 +411,7 @@ TEST(PovScene, NoTriangleWithAreaIsRefused) {
 
 TEST(PovScene, CubeCornersKeepTheirFaceNormals) {
   // All edges are 90 degrees, sharper than the default crease angle.
-  const RenderMesh cube = one_colour(test::make_box(Vec3(1.0, -2.0, 0.5), Vec3(1.0, 2.0, 3.0)));
+  const RenderMesh cube = one_color(test::make_box(Vec3(1.0, -2.0, 0.5), Vec3(1.0, 2.0, 3.0)));
   const std::vector<ParsedMesh> meshes = parse_meshes(scene_text({cube}));
   ASSERT_EQ(meshes.size(), 1u);
   const ParsedMesh& m = meshes[0];
@@ -428,7 +428,7 @@ TEST(PovScene, CubeCornersKeepTheirFaceNormals) {
 
 TEST(PovScene, FineSphereNormalsAreRadial) {
   const Vec3 centre(10.0, -4.0, 2.5);
-  const RenderMesh sphere = one_colour(make_cad_sphere(centre, 3.0, 48, 24));
+  const RenderMesh sphere = one_color(make_cad_sphere(centre, 3.0, 48, 24));
   const std::vector<ParsedMesh> meshes = parse_meshes(scene_text({sphere}));
   ASSERT_EQ(meshes.size(), 1u);
   const ParsedMesh& m = meshes[0];
@@ -500,7 +500,7 @@ NormalSpread normal_spread(const ParsedMesh& m) {
 // faces around a vertex differ by more. It must shade smooth all over, one
 // normal per vertex, not break into facets where far faces of a fan differ.
 TEST(PovScene, CoarseRoundPartShadesSmoothWhereEveryEdgeIsSmooth) {
-  RenderMesh ball = one_colour(make_cad_sphere(Vec3::Zero(), 1.0, 12, 6));
+  RenderMesh ball = one_color(make_cad_sphere(Vec3::Zero(), 1.0, 12, 6));
   // The sphere's seam and poles repeat vertices; weld them here so the
   // spread below sees every face around a position.
   TriangleMesh& mesh = ball.mesh;
@@ -541,7 +541,7 @@ TriangleMesh folded_pair() {
 }
 
 TEST(PovScene, CreaseAngleDecidesWhichEdgesShadeSmooth) {
-  const RenderMesh pair = one_colour(folded_pair());
+  const RenderMesh pair = one_color(folded_pair());
   const auto shared_edge_spread = [&](double crease_angle_deg) {
     RenderOptions options;
     options.crease_angle_deg = crease_angle_deg;
@@ -557,7 +557,7 @@ TEST(PovScene, CreaseAngleDecidesWhichEdgesShadeSmooth) {
 TEST(PovScene, ZeroCreaseAngleShadesFlat) {
   RenderOptions options;
   options.crease_angle_deg = 0.0;
-  const RenderMesh sphere = one_colour(make_cad_sphere(Vec3::Zero(), 1.0, 16, 8));
+  const RenderMesh sphere = one_color(make_cad_sphere(Vec3::Zero(), 1.0, 16, 8));
   const std::string scene = scene_text({sphere}, options);
   EXPECT_EQ(scene.find("normal_vectors"), std::string::npos);
   EXPECT_EQ(scene.find("normal_indices"), std::string::npos);
@@ -581,7 +581,7 @@ std::vector<bool> lights_casting_shadows(const std::string& text) {
 }
 
 TEST(PovScene, SmoothPartsCastNoShadowOnThemselvesButOnTheFloor) {
-  const std::vector<RenderMesh> input = {one_colour(test::make_box(Vec3::Zero(), Vec3::Ones()))};
+  const std::vector<RenderMesh> input = {one_color(test::make_box(Vec3::Zero(), Vec3::Ones()))};
   // Smooth: the parts' lights are shadowless; the one shadowing key light is
   // in a light_group with the floor, lighting nothing else.
   const std::string smooth = scene_text(input);

@@ -48,7 +48,7 @@ Picture read_png(const fs::path& file) {
   const std::string bytes = test::read_text(file);
   if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0) throw std::runtime_error("not a PNG");
   Picture picture;
-  int depth = 0, colour = -1, interlace = -1;
+  int depth = 0, color = -1, interlace = -1;
   std::string compressed;
   for (std::size_t at = 8;;) {
     if (at + 12 > bytes.size()) throw std::runtime_error("PNG ends without IEND");
@@ -61,7 +61,7 @@ Picture read_png(const fs::path& file) {
       picture.width = static_cast<int>(big_endian(data, 0));
       picture.height = static_cast<int>(big_endian(data, 4));
       depth = std::uint8_t(data[8]);
-      colour = std::uint8_t(data[9]);
+      color = std::uint8_t(data[9]);
       interlace = std::uint8_t(data[12]);
     } else if (type == "IDAT") {
       compressed += data;
@@ -70,12 +70,12 @@ Picture read_png(const fs::path& file) {
     }
     at += 12 + length;
   }
-  if (depth != 8 || (colour != 2 && colour != 6) || interlace != 0) {
+  if (depth != 8 || (color != 2 && color != 6) || interlace != 0) {
     throw std::runtime_error("PNG kind not read by this test: depth " + std::to_string(depth) +
-                             ", colour " + std::to_string(colour) + ", interlace " +
+                             ", colour " + std::to_string(color) + ", interlace " +
                              std::to_string(interlace));
   }
-  const int channels = colour == 2 ? 3 : 4;
+  const int channels = color == 2 ? 3 : 4;
   const std::size_t stride = static_cast<std::size_t>(picture.width) * channels;
   std::vector<unsigned char> raw((stride + 1) * picture.height);
   uLongf raw_size = raw.size();
@@ -148,7 +148,7 @@ bool bluish(const std::array<int, 3>& p) {
   return p[2] >= 90 && p[2] >= p[0] + 60 && p[2] >= p[1] + 30;
 }
 
-void expect_colour(const std::array<int, 3>& pixel, const Rgb8& rgb, const std::string& where) {
+void expect_color(const std::array<int, 3>& pixel, const Rgb8& rgb, const std::string& where) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(pixel[k], rgb[k], 2) << where << " channel " << k;
 }
 
@@ -196,10 +196,10 @@ TEST(RenderPng, RedCubeOnWhiteBackground) {
   ASSERT_EQ(picture.pixels.size(), 96u * 64u);
   const auto& centre = picture.at(48, 32);
   EXPECT_TRUE(reddish(centre)) << centre[0] << " " << centre[1] << " " << centre[2];
-  expect_colour(picture.at(0, 0), options.background, "top left");
-  expect_colour(picture.at(95, 0), options.background, "top right");
-  expect_colour(picture.at(0, 63), options.background, "bottom left");
-  expect_colour(picture.at(95, 63), options.background, "bottom right");
+  expect_color(picture.at(0, 0), options.background, "top left");
+  expect_color(picture.at(95, 0), options.background, "top right");
+  expect_color(picture.at(0, 63), options.background, "bottom left");
+  expect_color(picture.at(95, 63), options.background, "bottom right");
   // The cube fills a good part of the picture, and it is lit: its faces differ.
   const Spot red = spot(picture, reddish);
   EXPECT_GT(red.count, 96 * 64 / 5);
@@ -215,7 +215,7 @@ TEST(RenderPng, RedCubeOnWhiteBackground) {
   EXPECT_EQ(test::entry_count(temporary), 0u);  // povray's folder is gone
 }
 
-TEST(RenderPng, BackgroundColourFromOptions) {
+TEST(RenderPng, BackgroundColorFromOptions) {
   REQUIRE_POVRAY();
   const fs::path png = test::fresh_folder("render_png_background") / "cube.png";
   RenderOptions options;
@@ -227,8 +227,8 @@ TEST(RenderPng, BackgroundColourFromOptions) {
   const Picture picture = read_png(png);
   ASSERT_EQ(picture.width, 40);
   ASSERT_EQ(picture.height, 30);
-  expect_colour(picture.at(0, 0), options.background, "top left");
-  expect_colour(picture.at(39, 29), options.background, "bottom right");
+  expect_color(picture.at(0, 0), options.background, "top left");
+  expect_color(picture.at(39, 29), options.background, "bottom right");
   EXPECT_TRUE(reddish(picture.at(20, 15)));
 }
 
@@ -261,7 +261,7 @@ TEST(RenderPng, PictureIsNotMirroredOrUpsideDown) {
   EXPECT_LT(red_top.y, blue_top.y - 0.2 * options.height);
 }
 
-TEST(RenderPng, PerFaceColoursShow) {
+TEST(RenderPng, PerFaceColorsShow) {
   REQUIRE_POVRAY();
   const fs::path png = test::fresh_folder("render_png_faces") / "faces.png";
   RenderMesh painted = cube(Vec3::Zero(), {128, 128, 128});
@@ -309,8 +309,8 @@ TEST(RenderPng, BadOptionsAndMeshesAreRefusedNamingTheField) {
     std::string field;
   };
   RenderMesh no_triangles;
-  RenderMesh wrong_colours = cube(Vec3::Zero(), kRed);
-  wrong_colours.face_rgb.assign(5, kBlue);
+  RenderMesh wrong_colors = cube(Vec3::Zero(), kRed);
+  wrong_colors.face_rgb.assign(5, kBlue);
   RenderMesh flat;
   flat.mesh.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
   flat.mesh.triangles = {{0, 1, 2}};
@@ -330,7 +330,7 @@ TEST(RenderPng, BadOptionsAndMeshesAreRefusedNamingTheField) {
       {good, with([](RenderOptions& o) { o.crease_angle_deg = INFINITY; }), "crease_angle_deg"},
       {{}, RenderOptions{}, "meshes"},
       {{no_triangles, no_triangles}, RenderOptions{}, "meshes"},
-      {{cube(Vec3::Zero(), kRed), wrong_colours}, RenderOptions{}, "meshes[1].face_rgb"},
+      {{cube(Vec3::Zero(), kRed), wrong_colors}, RenderOptions{}, "meshes[1].face_rgb"},
       {{flat}, RenderOptions{}, "meshes"},
       {{nan_offset}, RenderOptions{}, "meshes[0].offset"},
   };

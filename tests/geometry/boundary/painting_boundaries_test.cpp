@@ -147,7 +147,14 @@ TEST(PaintingBoundaries, SettlesAStrokeLeftPending) {
   EXPECT_TRUE(painting.settled());
   ASSERT_EQ(got.curves.size(), 1u);
   EXPECT_TRUE(got.curves[0].traced.closed);
-  EXPECT_EQ(got.leaves.mesh.triangles.size(), painting.forest().leaf_count());
+  // The filter straightened the stroke's staircase, and what it left
+  // uniform merged back: fewer leaves than the painting has.
+  EXPECT_GT(got.corners->reverted + got.corners->filled, 0u);
+  EXPECT_LT(got.leaves.mesh.triangles.size(), painting.forest().leaf_count());
+  PaintingBoundaryOptions as_it_is;
+  as_it_is.filter_corners = false;
+  EXPECT_EQ(smooth_painting_boundaries(painting, as_it_is).leaves.mesh.triangles.size(),
+            painting.forest().leaf_count());
 }
 
 TEST(PaintingBoundaries, NothingPaintedGivesNoCurves) {

@@ -41,7 +41,7 @@ std::string read_all(const fs::path& p) {
   return s.str();
 }
 
-TEST(ColoredObj, GroupsFacesByMaterialWithTheirColours) {
+TEST(ColoredObj, GroupsFacesByMaterialWithTheirColors) {
   const fs::path folder = fresh("groups");
   MaterialTable materials;
   materials.set({3, "TPE soft touch", {255, 0, 51}});

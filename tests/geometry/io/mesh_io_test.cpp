@@ -213,7 +213,7 @@ TEST(MeshIoObj, NoFacesIsATopologyError) {
 
 // ---- OFF ----
 
-TEST(MeshIoOff, ReadsCommentsPolygonsAndFaceColours) {
+TEST(MeshIoOff, ReadsCommentsPolygonsAndFaceColors) {
   const fs::path path = write_bytes("quad.off",
                                     "OFF\n# a unit square and a triangle\n5 2 0\n"
                                     "0 0 0\n1 0 0\n1 1 0\n0 1 0\n\n0.5 0.5 1\n"

@@ -280,12 +280,12 @@ TEST(ZipPackage, ModelRootAndBaseMaterials) {
   EXPECT_STREQ(plain.name(), "basematerials");
   EXPECT_STREQ(plain.attribute("id").value(), "7");
   EXPECT_STREQ(alpha.attribute("id").value(), "8");
-  const std::vector<std::string> plain_colours = {"#2060C0", "#00FF0A"};
-  const std::vector<std::string> alpha_colours = {"#2060C0FF", "#00FF0AFF"};
+  const std::vector<std::string> plain_colors = {"#2060C0", "#00FF0A"};
+  const std::vector<std::string> alpha_colors = {"#2060C0FF", "#00FF0AFF"};
   // Names survive the XML text (escaped there), in the materials' order.
   pugi::xml_document back;
   parse_xml_part(xml_text(doc), "f", "e", &back);
-  for (const auto& [id, colours] : {std::pair{"7", plain_colours}, std::pair{"8", alpha_colours}}) {
+  for (const auto& [id, colors] : {std::pair{"7", plain_colors}, std::pair{"8", alpha_colors}}) {
     const pugi::xml_node group =
         back.child("model").child("resources").find_child_by_attribute("id", id);
     ASSERT_TRUE(group) << id;
@@ -293,7 +293,7 @@ TEST(ZipPackage, ModelRootAndBaseMaterials) {
     for (pugi::xml_node base : group.children("base")) {
       ASSERT_LT(k, materials.size());
       EXPECT_EQ(base.attribute("name").value(), materials[k].name);
-      EXPECT_EQ(base.attribute("displaycolor").value(), colours[k]);
+      EXPECT_EQ(base.attribute("displaycolor").value(), colors[k]);
       ++k;
     }
     EXPECT_EQ(k, materials.size());

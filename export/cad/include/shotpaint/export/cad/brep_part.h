@@ -22,7 +22,7 @@ struct Rgb {
 
 struct BrepBodyInfo {
   std::string name;           // as the file named it; may be empty
-  std::optional<Rgb> colour;  // the body's colour, if the file gave one
+  std::optional<Rgb> color;  // the body's colour, if the file gave one
   // The molding material a split assigned to the body (STEP writes its name
   // as the body's material); absent for parts read from files.
   std::optional<MaterialInfo> material;
@@ -45,7 +45,7 @@ class BrepPart {
   // Solids, in file order, with their names and colours.
   const std::vector<BrepBodyInfo>& bodies() const;
   // The colour a face was given, if any (else its body's).
-  std::optional<Rgb> face_colour(std::size_t face) const;
+  std::optional<Rgb> face_color(std::size_t face) const;
   double volume() const;  // of all solids, in cubic model units
   Box3 bounds() const;
 

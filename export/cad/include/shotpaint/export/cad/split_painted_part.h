@@ -15,8 +15,8 @@ namespace shotpaint {
 // painting's base mesh lies within 2 x the tessellation's deflection
 // (+ 1e-6 of the part's diagonal) of the tessellation's surface, and every
 // vertex of the tessellation as near the painting's. A painting saved from
-// this tessellation (a 3MF, rounded) or made on another tessellation of the
-// same part passes; one made on another part does not. Throws
+// this tessellation (a 3MF) or made on another tessellation of the same part
+// passes; one made on another part, or on a piece of this one, does not. Throws
 // InvalidInputError "<what>: the painting lies elsewhere than <part_name>
 // (...); paint a tessellation of this part".
 void require_painting_on_part(const PaintedMesh& painting, const TessellatedPart& part,
