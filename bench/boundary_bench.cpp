@@ -2,12 +2,14 @@
 // with 50 dabs (R_tool = 2 % of the diagonal, materials 1, 2, 3 in turn) at
 // points spread out by farthest-point sampling. Each stage of the boundary
 // pipeline is timed on its own, and the whole of it as `shotpaint boundary`
-// runs it: corner filter, leaf mesh, then trace + smooth + project. The
-// painting is made once per process and not timed.
+// runs it (smooth_painting_boundaries): corner filter (taken back after),
+// leaf mesh, then trace + smooth + project. The painting is made once
+// per process and not timed.
 #include <benchmark/benchmark.h>
 
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "bench_meshes.h"
@@ -15,6 +17,7 @@
 #include "shotpaint/geometry/boundary/boundary_trace.h"
 #include "shotpaint/geometry/boundary/corner_filter.h"
 #include "shotpaint/geometry/boundary/curve_repaint.h"
+#include "shotpaint/geometry/boundary/painting_boundaries.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
@@ -59,10 +62,13 @@ struct Scene {
   }
 };
 
-const Scene& scene() {
-  static const Scene s(subdivided_bunny());
+// The pipeline settles its painting first, so it takes a mutable one; the
+// painting is settled already and the pipeline changes nothing in it.
+Scene& mutable_scene() {
+  static Scene s(subdivided_bunny());
   return s;
 }
+const Scene& scene() { return mutable_scene(); }
 
 void count_curves(benchmark::State& state, const std::vector<SmoothBoundary>& curves) {
   std::size_t traced = 0, points = 0, on_folds = 0, curves_on_folds = 0;
@@ -128,33 +134,35 @@ void BM_SmoothBoundaries(benchmark::State& state) {
   count_curves(state, curves);
 }
 
-// What `shotpaint boundary` does after loading, without writing files.
+// What `shotpaint boundary` does after loading, without writing files: the
+// kernel's one pipeline, smooth_painting_boundaries. Its corner filter is
+// taken back after the leaves are out, so the painting is the same every
+// iteration; taking it back is part of the timed work, as of the command's.
 void BM_BoundaryPipeline(benchmark::State& state) {
-  const Scene& s = scene();
+  Scene& s = mutable_scene();
   std::vector<SmoothBoundary> curves;
-  // Thread CPU time per stage, summed over iterations.
-  double filter_us = 0.0, extract_us = 0.0, smooth_us = 0.0;
+  // Thread CPU time per stage, summed over iterations: the filter stage is
+  // filter + merge + leaf mesh + taking back, the smooth stage trace + smooth + project.
+  double filter_us = 0.0, smooth_us = 0.0;
   for (auto _ : state) {
-    state.PauseTiming();
-    std::optional<SubdivisionForest> forest(s.painted.forest());
-    state.ResumeTiming();
-    const double t0 = thread_cpu_us();
-    filter_sharp_corners(*forest);
-    const double t1 = thread_cpu_us();
-    std::optional<LeafMesh> leaves(extract_leaf_mesh(*forest));
-    const double t2 = thread_cpu_us();
-    curves = smooth_boundaries(*leaves, s.painted.surface());
-    const double t3 = thread_cpu_us();
-    filter_us += t1 - t0, extract_us += t2 - t1, smooth_us += t3 - t2;
-    state.PauseTiming();
-    leaves.reset();
-    forest.reset();
+    double started = thread_cpu_us();
+    double* stage = nullptr;
+    auto on_step = [&](const std::string& name) {
+      const double now = thread_cpu_us();
+      if (stage) *stage += now - started;
+      stage = name == "filtering sharp corners" ? &filter_us : &smooth_us;
+      started = now;
+    };
+    std::optional<PaintingBoundaries> result = smooth_painting_boundaries(s.painted, {}, on_step);
+    if (stage) *stage += thread_cpu_us() - started;
+    state.PauseTiming();  // freeing the leaves is not the pipeline's work
+    curves = std::move(result->curves);
+    result.reset();
     state.ResumeTiming();
   }
   count_curves(state, curves);
   const double n = double(state.iterations());
   state.counters["cpu_filter_ms"] = filter_us / n / 1e3;
-  state.counters["cpu_extract_ms"] = extract_us / n / 1e3;
   state.counters["cpu_smooth_ms"] = smooth_us / n / 1e3;
 }
 

@@ -135,7 +135,7 @@ def ok_values(runs, key):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--build", default="build-bench4", help="build folder (shotpaint, split_case)")
-    parser.add_argument("--shotpaint", help="the shotpaint program (default BUILD/export/shotpaint)")
+    parser.add_argument("--shotpaint", help="the shotpaint program (default BUILD/cli/shotpaint)")
     parser.add_argument("--freecadcmd", default="freecadcmd")
     parser.add_argument("--cases", help="split_case's folder (default BUILD/bench/split_cases; "
                         "written by split_case when missing)")
@@ -147,7 +147,7 @@ def main():
                         help="curve points FreeCAD's B-spline goes through (0: all)")
     parser.add_argument("--json", help="write the results here")
     args = parser.parse_args()
-    args.shotpaint = args.shotpaint or os.path.join(args.build, "export", "shotpaint")
+    args.shotpaint = args.shotpaint or os.path.join(args.build, "cli", "shotpaint")
     cases_dir = args.cases or os.path.join(args.build, "bench", "split_cases")
     work = args.work or os.path.join(args.build, "bench", "split_runs")
     os.makedirs(work, exist_ok=True)

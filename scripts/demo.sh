@@ -8,4 +8,4 @@ echo "building shotpaint (the first run takes a few minutes)"
 scripts/build.sh release shotpaint shotpaint_python
 # The FreeCAD workbench, where FreeCAD 0.20.2 finds it (start `freecad`, pick Shotpaint).
 scripts/install_workbench.sh --build build/release
-build/release/export/shotpaint demo -o "${1:-out/demo}"
+build/release/cli/shotpaint demo -o "${1:-out/demo}"

@@ -1,29 +1,6 @@
 #include "shotpaint/geometry/boundary/painting_boundaries.h"
 
-#include <utility>
-
-#include "shotpaint/geometry/paint/edit_log.h"
-#include "shotpaint/geometry/paint/merge_back.h"
-
 namespace shotpaint {
-namespace {
-
-// The parents of the leaves the filter repainted, each once, in the order
-// the edits came: what PaintedMesh would queue for merging after a step.
-std::vector<NodeId> merge_candidates(const SubdivisionForest& forest, const EditLog& log) {
-  std::vector<NodeId> out;
-  std::vector<bool> queued(forest.node_capacity(), false);
-  for (const ForestEdit& e : log) {
-    if (e.kind != ForestEdit::Kind::kSetMaterial) continue;
-    const NodeId parent = forest.node(e.first).parent;
-    if (parent == kNone || queued[parent]) continue;
-    queued[parent] = true;
-    out.push_back(parent);
-  }
-  return out;
-}
-
-}  // namespace
 
 PaintingBoundaries smooth_painting_boundaries(
     PaintedMesh& painting, const PaintingBoundaryOptions& options,
@@ -35,16 +12,15 @@ PaintingBoundaries smooth_painting_boundaries(
   PaintingBoundaries out;
   if (options.filter_corners) {
     step("filtering sharp corners");
-    SubdivisionForest forest = painting.forest();
-    forest.track_changes(false);
-    EditLog log;
-    forest.attach_log(&log);
-    out.corners = filter_sharp_corners(forest, options.corners);
-    forest.attach_log(nullptr);
-    std::vector<NodeId> candidates = merge_candidates(forest, log);
-    merge_uniform(forest, candidates);
-    out.leaves = extract_leaf_mesh(forest);
-    if (options.keep_filtered) out.filtered = std::move(forest);
+    // The filter's edits (and the merges they allow) are taken back once the
+    // leaves are out: the painting and its history stay as they were, and no
+    // copy of a large forest is made unless it is to be kept.
+    painting.edit_then_take_back(
+        [&](SubdivisionForest& forest) { out.corners = filter_sharp_corners(forest, options.corners); },
+        [&](const SubdivisionForest& filtered) {
+          out.leaves = extract_leaf_mesh(filtered);
+          if (options.keep_filtered) out.filtered = filtered;
+        });
   } else {
     out.leaves = extract_leaf_mesh(painting.forest());
   }

@@ -327,4 +327,43 @@ std::size_t PaintedMesh::memory_bytes() const {
          vertex_normals_.capacity() * sizeof(Vec3);
 }
 
+void PaintedMesh::begin_trial_edit() {
+  if (stroke_open_ || in_trial_) {
+    throw InvalidInputError("a trial edit of the painting cannot start while a stroke is open");
+  }
+  trial_log_.clear();
+  in_trial_ = true;
+  forest_.attach_log(&trial_log_);
+}
+
+void PaintedMesh::merge_after_trial_edit() {
+  // The families a step's edits can leave uniform, each once, in the order
+  // of the edits: what end_stroke queues for settle().
+  std::vector<NodeId> candidates;
+  std::vector<bool> queued(forest_.node_capacity(), false);
+  auto add = [&](NodeId id) {
+    if (id == kNone || id >= queued.size() || queued[id]) return;
+    queued[id] = true;
+    candidates.push_back(id);
+  };
+  const std::size_t edits = trial_log_.size();
+  for (std::size_t i = 0; i < edits; ++i) {
+    const ForestEdit& e = trial_log_[i];
+    if (e.kind == ForestEdit::Kind::kBisect) {
+      add(e.first);
+      add(e.second);
+    } else if (e.kind == ForestEdit::Kind::kSetMaterial) {
+      add(forest_.node(e.first).parent);
+    }
+  }
+  merge_uniform(forest_, candidates);  // logged too, so taken back with the rest
+}
+
+void PaintedMesh::take_back_trial_edit() {
+  forest_.attach_log(nullptr);
+  for (auto it = trial_log_.rbegin(); it != trial_log_.rend(); ++it) forest_.apply_inverse(*it);
+  trial_log_.clear();
+  in_trial_ = false;
+}
+
 }  // namespace shotpaint

@@ -192,8 +192,17 @@ void expect_thickness(const MeshBody& skin_body, const TriangleMesh& part, doubl
               lo / t, hi / t);
 }
 
-SplitOptions skin(double t) { return {SplitMode::kSkin, t, Vec3::Zero()}; }
-SplitOptions cut(const Vec3& d = Vec3::Zero()) { return {SplitMode::kCut, 1.5, d}; }
+SplitOptions skin(double t) {
+  SplitOptions o;
+  o.thickness = t;
+  return o;
+}
+SplitOptions cut(const Vec3& d = Vec3::Zero()) {
+  SplitOptions o;
+  o.mode = SplitMode::kCut;
+  o.direction = d;
+  return o;
+}
 
 MaterialTable named_materials() {
   MaterialTable materials;

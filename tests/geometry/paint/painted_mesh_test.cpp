@@ -199,5 +199,59 @@ TEST(PaintedMesh, AnEditRunAsAStepIsUndoneAsOne) {
   EXPECT_TRUE(mesh.forest() == filtered);
 }
 
+TEST(PaintedMesh, AnEditTakenBackShowsItsResultAndLeavesNothingBehind) {
+  PaintedMesh mesh(test::flat_grid(8, 8.0));
+  mesh.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  const SubdivisionForest painted = mesh.forest();
+  const std::size_t steps = mesh.history().undo_count();
+
+  // What the same edit leaves when it is made as a step.
+  PaintedMesh stepped(test::flat_grid(8, 8.0));
+  stepped.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
+  stepped.edit_as_step([](SubdivisionForest& f) { filter_sharp_corners(f); });
+
+  mesh.track_changes(true);
+  std::size_t seen_leaves = 0;
+  CornerFilterResult r;
+  mesh.edit_then_take_back([&](SubdivisionForest& f) { r = filter_sharp_corners(f); },
+                           [&](const SubdivisionForest& f) {
+                             seen_leaves = f.leaf_count();
+                             EXPECT_TRUE(extract_leaf_mesh(f).materials ==
+                                         extract_leaf_mesh(stepped.forest()).materials);
+                           });
+  ASSERT_GT(r.reverted + r.filled, 0u);
+  // The look saw the filtered painting with its uniform families merged back...
+  EXPECT_EQ(seen_leaves, stepped.forest().leaf_count());
+  EXPECT_LT(seen_leaves, painted.leaf_count());
+  // ...and the painting, its history and its redo side are as they were.
+  EXPECT_TRUE(mesh.forest() == painted);
+  EXPECT_EQ(mesh.history().undo_count(), steps);
+  EXPECT_EQ(mesh.history().redo_count(), 0u);
+  ASSERT_TRUE(mesh.undo());
+  EXPECT_EQ(mesh.material_areas()[1], 0.0);  // undo took back the stroke, not a filter
+
+  // A throw from either half takes the edit back too.
+  ASSERT_TRUE(mesh.redo());
+  const SubdivisionForest redone = mesh.forest();
+  EXPECT_THROW(mesh.edit_then_take_back([](SubdivisionForest& f) { filter_sharp_corners(f); },
+                                        [](const SubdivisionForest&) { throw TopologyError("x"); }),
+               TopologyError);
+  EXPECT_TRUE(mesh.forest() == redone);
+  EXPECT_THROW(mesh.edit_then_take_back(
+                   [](SubdivisionForest& f) {
+                     f.set_material(0, 3);
+                     throw InvalidInputError("stop");
+                   },
+                   [](const SubdivisionForest&) {}),
+               InvalidInputError);
+  EXPECT_TRUE(mesh.forest() == redone);
+
+  // Not in the middle of a stroke.
+  mesh.begin_stroke();
+  EXPECT_THROW(mesh.edit_then_take_back([](SubdivisionForest&) {}, [](const SubdivisionForest&) {}),
+               InvalidInputError);
+  mesh.end_stroke();
+}
+
 }  // namespace
 }  // namespace shotpaint

@@ -38,8 +38,9 @@ struct PaintingBoundaries {
 
 // Settles `painting` (the merges a stroke left pending), then filters, traces
 // and smooths. The painting itself, and its undo history, are not changed:
-// the filter works on a copy of the forest, whose families it left uniform
-// are merged back as a painting step's would be. `on_step` is called with
+// the filter's edits, and the merges of the families they leave uniform (as
+// after a painting step), are taken back once the leaves are extracted
+// (PaintedMesh::edit_then_take_back). `on_step` is called with
 // "filtering sharp corners" and "tracing and smoothing the boundaries" as
 // those steps start. Throws what filter_sharp_corners and smooth_boundaries
 // throw for bad options or a surface they cannot follow; a painting with no

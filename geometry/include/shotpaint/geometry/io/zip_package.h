@@ -1,6 +1,6 @@
 // ZIP packages of XML parts, as 3MF files are (an OPC package), and the 3MF
 // conventions that the painted-3MF (painted_3mf.h) and the bodies-3MF
-// (export/bodies) readers and writers share: writing and reading named parts,
+// (export/formats) readers and writers share: writing and reading named parts,
 // XML names compared without their namespace prefix, the common elements of a
 // model part, numbers, transforms and units.
 #pragma once

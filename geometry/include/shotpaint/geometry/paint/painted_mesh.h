@@ -91,6 +91,28 @@ class PaintedMesh {
     return kept;
   }
 
+  // Runs `edit` on the forest, merges back the uniform families it leaves (as
+  // after a step), hands the edited forest to `look`, then takes every one of
+  // those edits back exactly, also when `edit` or `look` throws: the painting,
+  // its undo history and its pending merges are as they were, and nothing is
+  // recorded. For work that needs the painting as an edit would leave it
+  // (the corner filter before tracing) without making that edit. `edit` must
+  // change the forest only through its logged edits. Throws InvalidInputError
+  // while a stroke is open.
+  template <class Edit, class Look>
+  void edit_then_take_back(Edit&& edit, Look&& look) {
+    begin_trial_edit();
+    try {
+      edit(forest_);
+      merge_after_trial_edit();
+      look(static_cast<const SubdivisionForest&>(forest_));
+    } catch (...) {
+      take_back_trial_edit();
+      throw;
+    }
+    take_back_trial_edit();
+  }
+
   bool undo();
   bool redo();
 
@@ -121,6 +143,10 @@ class PaintedMesh {
   bool enqueue(NodeId id);
   void clear_pending();
   std::size_t merge_outside(const std::optional<Capsule>& keep);
+  // edit_then_take_back's halves, outside the template.
+  void begin_trial_edit();
+  void merge_after_trial_edit();
+  void take_back_trial_edit();
 
   std::unique_ptr<TriangleMesh> base_;  // stable address for the BVH
   BrushOptions options_;
@@ -149,6 +175,8 @@ class PaintedMesh {
   std::vector<NodeId> resettle_;
   std::vector<std::uint32_t> roots_scratch_;
   PaintScratch paint_scratch_;
+  EditLog trial_log_;  // edit_then_take_back's edits, while it runs
+  bool in_trial_ = false;
 };
 
 }  // namespace shotpaint
