@@ -85,8 +85,8 @@ Vec3 SurfaceWalk::restart() {
     v = 1.0 - v;
   }
   const Tri& t = mesh_.triangles[triangle_];
-  position_ = (1.0 - u - v) * mesh_.positions[t[0]] + u * mesh_.positions[t[1]] +
-              v * mesh_.positions[t[2]];
+  position_ =
+      (1.0 - u - v) * mesh_.positions[t[0]] + u * mesh_.positions[t[1]] + v * mesh_.positions[t[2]];
   direction_ = Vec3(unit(random_) - 0.5, unit(random_) - 0.5, unit(random_) - 0.5);
   set_tangent_direction(triangle_normal(triangle_));
   return position_;

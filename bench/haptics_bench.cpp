@@ -82,15 +82,21 @@ void bm_step(benchmark::State& state, const TriangleMesh& (*mesh_of)(), bool sha
 }
 
 BENCHMARK_CAPTURE(bm_step, bunny_69k_point, &bunny, true, 0.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_step, bunny_1m_point, &subdivided_bunny, true, 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_point, &subdivided_bunny, true, 0.0)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere, &bunny, true, 0.01)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere, &subdivided_bunny, true, 0.01)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere, &subdivided_bunny, true, 0.01)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(bm_step, bunny_69k_unshaded, &bunny, false, 0.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_unshaded, &bunny, false, 0.01)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_unshaded, &subdivided_bunny, false, 0.01)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_unshaded, &bunny, false, 0.01)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_unshaded, &subdivided_bunny, false, 0.01)
+    ->Unit(benchmark::kMillisecond);
 // The same steps with axis-aligned boxes alone, for comparison.
-BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_aligned, &bunny, true, 0.01, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_aligned, &subdivided_bunny, true, 0.01, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_69k_sphere_aligned, &bunny, true, 0.01, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(bm_step, bunny_1m_sphere_aligned, &subdivided_bunny, true, 0.01, false)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace shotpaint::bench

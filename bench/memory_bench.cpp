@@ -4,9 +4,9 @@
 // One iteration: this is a size measurement, not a timing.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdio>
-#include <unistd.h>
 
 #include "bench_meshes.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"

@@ -67,11 +67,16 @@ SplitOptions options_for(std::size_t index, SplitMode mode) {
 // split, as bench/split_vs_freecad.py does.
 std::string step_key(const std::string& name) {
   const std::pair<const char*, const char*> keys[] = {
-      {"checking the part", "check_inputs"},     {"putting the boundary", "curves"},
-      {"splitting the faces", "imprint"},  {"finding each face", "faces"},
-      {"thickening", "thicken"},           {"cutting the", "boolean"},
-      {"cutting out", "boolean"},          {"sweeping", "sweep"},
-      {"measuring", "check_thickness"},    {"checking the bodies", "check_bodies"},
+      {"checking the part", "check_inputs"},
+      {"putting the boundary", "curves"},
+      {"splitting the faces", "imprint"},
+      {"finding each face", "faces"},
+      {"thickening", "thicken"},
+      {"cutting the", "boolean"},
+      {"cutting out", "boolean"},
+      {"sweeping", "sweep"},
+      {"measuring", "check_thickness"},
+      {"checking the bodies", "check_bodies"},
   };
   for (const auto& [prefix, key] : keys) {
     if (name.rfind(prefix, 0) == 0) return key;
@@ -194,9 +199,9 @@ void bm_write_step(benchmark::State& state, std::size_t index, SplitMode mode) {
     state.SkipWithError(e.what());
     return;
   }
-  const std::filesystem::path file = std::filesystem::path(SHOTPAINT_BENCH_TMP) /
-                                     (split_cases()[index].name +
-                                      (mode == SplitMode::kSkin ? "_skin.step" : "_cut.step"));
+  const std::filesystem::path file =
+      std::filesystem::path(SHOTPAINT_BENCH_TMP) /
+      (split_cases()[index].name + (mode == SplitMode::kSkin ? "_skin.step" : "_cut.step"));
   for (auto _ : state) {
     const Clock::time_point t = Clock::now();
     write_bodies_cad(file, result->bodies);

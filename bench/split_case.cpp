@@ -14,14 +14,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "shotpaint/export/cad/bodies_step.h"
 #include "shotpaint/export/formats/curve_files.h"
 #include "shotpaint/geometry/boundary/painting_boundaries.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/io/stroke_file.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "split_cases.h"
@@ -34,7 +33,8 @@ namespace {
 nlohmann::json to_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // A point of the tessellation moved onto its exact face.
-Vec3 on_face(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh, const Vec3& x) {
+Vec3 on_face(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
+             const Vec3& x) {
   const SurfaceHit hit = bvh.closest_point(x);
   if (!hit.found()) throw TopologyError("the tessellation has no triangles");
   return to_face_point(part, mesh, hit.triangle, hit.barycentric).point;
@@ -71,7 +71,8 @@ void export_case(const SplitCase& c, const fs::path& folder) {
 
   const Vec3 inside = on_face(part, mesh, bvh, stroke.samples[stroke.samples.size() / 2].position);
   const Vec3 normal = painted_normal_sum(traced.leaves, 1);
-  if (!(normal.norm() > 0.0)) throw InvalidInputError(c.name + ": nothing is painted with material 1");
+  if (!(normal.norm() > 0.0))
+    throw InvalidInputError(c.name + ": nothing is painted with material 1");
   const nlohmann::json j = {
       {"name", c.name},
       {"part", fs::absolute(part_file).string()},

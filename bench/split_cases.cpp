@@ -19,10 +19,13 @@ std::vector<SplitCase> make_cases() {
   // The tests' thumb pad: a 20 mm stroke along the top of the grip, well
   // away from the loft's seam; the CLI's default skin of 1.5 mm.
   const double grip = toothbrush_grip_x();
-  cases.push_back({"toothbrush", {},
+  cases.push_back({"toothbrush",
+                   {},
                    "thumb pad on top of the grip (the loft's B-spline side face), 20 mm stroke "
                    "along x, R 4 mm",
-                   row({grip - 10.0, 0.0, 30.0}, {grip + 10.0, 0.0, 30.0}, 11), 4.0, 1.5});
+                   row({grip - 10.0, 0.0, 30.0}, {grip + 10.0, 0.0, 30.0}, 11),
+                   4.0,
+                   1.5});
   // A 10 mm screw shank (cylinder R 5, axis along z at x -17.9, y -0.83): a
   // grip pad on its -x side, opposite the cylinder's seam, 7 mm along the axis.
   cases.push_back({"screw", step_dir / "screw.step",

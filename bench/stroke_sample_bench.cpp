@@ -53,8 +53,9 @@ void BM_StrokeSample(benchmark::State& state) {
     const auto end = std::chrono::steady_clock::now();
     const double cpu = thread_cpu_us() - cpu_start;
     cpu_us.push_back(cpu);
-    (in_stroke == 0 ? first_cpu_us
-                    : in_stroke == kSamplesPerStroke - 1 ? last_cpu_us : middle_cpu_us)
+    (in_stroke == 0                       ? first_cpu_us
+     : in_stroke == kSamplesPerStroke - 1 ? last_cpu_us
+                                          : middle_cpu_us)
         .push_back(cpu);
 
     benchmark::DoNotOptimize(result);

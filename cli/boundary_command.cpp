@@ -16,15 +16,15 @@
 #include <vector>
 
 #include "cli_support.h"
-#include "staged_outputs.h"
 #include "commands.h"
-#include "shotpaint/export/formats/curve_files.h"
 #include "shotpaint/export/cad/curve_step.h"
-#include "shotpaint/geometry/boundary/painting_boundaries.h"
+#include "shotpaint/export/formats/curve_files.h"
 #include "shotpaint/geometry/boundary/curve_repaint.h"
+#include "shotpaint/geometry/boundary/painting_boundaries.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/io/painted_3mf.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "staged_outputs.h"
 
 namespace shotpaint::cli {
 namespace {
@@ -238,9 +238,8 @@ void run_boundary(const BoundaryArgs& a) {
   require_two_materials(a.input, only_material(part.mesh->forest()), "");
 
   try {
-    traced = smooth_painting_boundaries(*part.mesh, s, [&](const std::string& step) {
-      progress.stage(step);
-    });
+    traced = smooth_painting_boundaries(*part.mesh, s,
+                                        [&](const std::string& step) { progress.stage(step); });
   } catch (const TopologyError& e) {
     throw TopologyError(a.input + ": " + e.what());
   } catch (const InvalidInputError& e) {

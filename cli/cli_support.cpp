@@ -1,22 +1,21 @@
 #include "cli_support.h"
 
-#include <charconv>
-#include <cstdio>
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
-#include "shotpaint/geometry/io/mesh_io.h"
-#include <fstream>
 #include "shotpaint/geometry/io/atomic_file.h"
-#include "shotpaint/geometry/mesh_report.h"
+#include "shotpaint/geometry/io/mesh_io.h"
 #include "shotpaint/geometry/io/mmu_segmentation.h"
 #include "shotpaint/geometry/io/painted_3mf.h"
+#include "shotpaint/geometry/mesh_report.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint::cli {
 std::string lower_extension(const std::filesystem::path& p) {

@@ -4,16 +4,15 @@
 
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "shotpaint/geometry/io/stroke_file.h"
 #include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
-#include "shotpaint/geometry/io/stroke_file.h"
 
 namespace shotpaint::cli {
 

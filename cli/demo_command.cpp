@@ -5,13 +5,13 @@
 
 #include "cli_support.h"
 #include "commands.h"
-#include "toothbrush_demo.h"
-#include "shotpaint/geometry/io/colored_ply.h"
-#include "shotpaint/samples/handle_part.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/geometry/io/colored_ply.h"
 #include "shotpaint/geometry/io/mesh_io.h"
 #include "shotpaint/geometry/io/painted_3mf.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
+#include "shotpaint/samples/handle_part.h"
+#include "toothbrush_demo.h"
 
 namespace shotpaint::cli {
 namespace {

@@ -48,8 +48,9 @@ bool openhaptics_present() { return openhaptics_runtime_present(openhaptics_libr
 std::string describe_openhaptics() {
   const std::string library = openhaptics_library();
   if (!openhaptics_present()) {
-    return library + " not found: the OpenHaptics runtime is not installed (or set SHOTPAINT_OPENHAPTICS_LIB "
-                     "to its libHD.so)";
+    return library +
+           " not found: the OpenHaptics runtime is not installed (or set SHOTPAINT_OPENHAPTICS_LIB "
+           "to its libHD.so)";
   }
   try {
     OpenHapticsOptions o;
@@ -57,9 +58,10 @@ std::string describe_openhaptics() {
     OpenHapticsDevice device(o);
     const DeviceCapabilities& c = device.capabilities();
     std::string line = c.name + ": max force " + number(c.max_force_n) + " N, stiffness " +
-                       number(c.max_stiffness_n_per_m) + " N/m, damping " + number(c.max_damping_ns_per_m) +
-                       " N s/m, workspace radius " + number(c.workspace_radius_m) + " m, " +
-                       std::to_string(c.buttons) + " buttons (runtime " + library + ")";
+                       number(c.max_stiffness_n_per_m) + " N/m, damping " +
+                       number(c.max_damping_ns_per_m) + " N s/m, workspace radius " +
+                       number(c.workspace_radius_m) + " m, " + std::to_string(c.buttons) +
+                       " buttons (runtime " + library + ")";
     if (device.calibration() == OpenHapticsCalibration::kNeedsManualInput) {
       line += "; needs calibrating: put the stylus in its inkwell";
     }
@@ -76,7 +78,8 @@ void run_list() {
   std::string reason;
   const std::vector<UsbDeviceInfo> found = list_known_devices(&reason);
   if (!reason.empty()) std::cout << "USB          not searched: " << reason << "\n";
-  for (const UsbDeviceInfo& d : found) std::cout << "USB          " << describe_usb_device(d) << "\n";
+  for (const UsbDeviceInfo& d : found)
+    std::cout << "USB          " << describe_usb_device(d) << "\n";
   if (reason.empty() && found.empty()) {
     std::cout << "USB          no Novint Falcon or SpaceMouse plugged in\n";
   }
@@ -98,25 +101,30 @@ double positive_number(const std::string& option, const std::string& text) {
 }
 
 // The model fitted into a device's workspace, at `zoom`.
-WorkspaceMapping mapping_for(const TriangleMesh& mesh, const DeviceCapabilities& caps, double zoom) {
-  WorkspaceMapping m =
-      fit_workspace(bounding_box(mesh), caps.workspace_radius_m > 0.0 ? caps.workspace_radius_m : 0.04);
+WorkspaceMapping mapping_for(const TriangleMesh& mesh, const DeviceCapabilities& caps,
+                             double zoom) {
+  WorkspaceMapping m = fit_workspace(
+      bounding_box(mesh), caps.workspace_radius_m > 0.0 ? caps.workspace_radius_m : 0.04);
   m.zoom = zoom;
   return m;
 }
 
 // The device asked for, or the simulated one with a message when it cannot
 // be had (absent, busy, no firmware).
-std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s, const TriangleBvh& surface,
-                                          double zoom, double radius, double stroke_s) {
-  if (a.device != "sim" && a.device != "falcon" && a.device != "spacemouse" && a.device != "openhaptics") {
-    throw InvalidInputError("--device: \"" + a.device + "\" is none of sim, falcon, spacemouse, openhaptics");
+std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s,
+                                          const TriangleBvh& surface, double zoom, double radius,
+                                          double stroke_s) {
+  if (a.device != "sim" && a.device != "falcon" && a.device != "spacemouse" &&
+      a.device != "openhaptics") {
+    throw InvalidInputError("--device: \"" + a.device +
+                            "\" is none of sim, falcon, spacemouse, openhaptics");
   }
   try {
     if (a.device == "falcon") {
       if (a.firmware.empty()) {
-        throw DeviceError("the Falcon needs its firmware: give --firmware with your own copy "
-                          "(Shotpaint cannot ship it)");
+        throw DeviceError(
+            "the Falcon needs its firmware: give --firmware with your own copy "
+            "(Shotpaint cannot ship it)");
       }
       FalconOptions o;
       o.firmware_path = a.firmware;
@@ -130,7 +138,8 @@ std::unique_ptr<HapticDevice> open_device(const RunArgs& a, double tick_s, const
       o.library_path = openhaptics_library();
       o.tick_period_s = tick_s;
       // The servo thread may be silent as long as the loop's own watchdog allows.
-      o.stall_timeout_ms = std::max(o.stall_timeout_ms, positive_number("--watchdog-ms", a.watchdog));
+      o.stall_timeout_ms =
+          std::max(o.stall_timeout_ms, positive_number("--watchdog-ms", a.watchdog));
       return std::make_unique<OpenHapticsDevice>(o);
     }
   } catch (const DeviceError& e) {
@@ -159,22 +168,26 @@ void run_haptics(const RunArgs& a) {
   const double watchdog = positive_number("--watchdog-ms", a.watchdog);
   const double zoom = positive_number("--zoom", a.zoom);
   const double material_number = parse_number("--material", a.material);
-  if (!(material_number >= 1 && material_number < kMaterialCount) || material_number != std::floor(material_number)) {
-    throw InvalidInputError("--material: must be a paint, 1.." + std::to_string(kMaterialCount - 1) +
-                            ", got " + a.material);
+  if (!(material_number >= 1 && material_number < kMaterialCount) ||
+      material_number != std::floor(material_number)) {
+    throw InvalidInputError("--material: must be a paint, 1.." +
+                            std::to_string(kMaterialCount - 1) + ", got " + a.material);
   }
   StagedOutputs outputs;
   LoadedPart part;
   std::vector<PaintedSample> painted;
   nlohmann::json report;
   if (!a.output.empty()) {
-    outputs.add("-o", a.output, [&](const fs::path& p) { write_painted_3mf(p, part.mesh->forest(), part.materials); });
+    outputs.add("-o", a.output, [&](const fs::path& p) {
+      write_painted_3mf(p, part.mesh->forest(), part.materials);
+    });
   }
   if (!a.record.empty()) {
     outputs.add("--record", a.record, [&](const fs::path& p) { write_session_jsonl(p, painted); });
   }
   if (!a.report.empty()) {
-    outputs.add("--report", a.report, [&](const fs::path& p) { write_text_file(p, report.dump(2) + "\n"); });
+    outputs.add("--report", a.report,
+                [&](const fs::path& p) { write_text_file(p, report.dump(2) + "\n"); });
   }
   outputs.check_not(a.model);
   if (!a.replay.empty()) outputs.check_not(a.replay);
@@ -192,7 +205,8 @@ void run_haptics(const RunArgs& a) {
 
   ProxyOptions proxy;
   // Half the device's stiffness: firm, and well inside what it can render stably.
-  proxy.stiffness = mapping.stiffness_per_unit(0.5 * (caps.max_stiffness_n_per_m > 0 ? caps.max_stiffness_n_per_m : 1000.0));
+  proxy.stiffness = mapping.stiffness_per_unit(
+      0.5 * (caps.max_stiffness_n_per_m > 0 ? caps.max_stiffness_n_per_m : 1000.0));
   proxy.damping = mapping.damping_per_unit(0.1 * caps.max_damping_ns_per_m);
   ProxyRenderer renderer(mesh, proxy);  // its own BVH, with oriented bounds
   SurfaceContact contact(renderer, mapping);
@@ -208,8 +222,8 @@ void run_haptics(const RunArgs& a) {
   PaintLoop paint(*part.mesh, paint_options);
 
   std::cout << "haptics: " << caps.name << " on " << a.model << " (" << mesh.triangles.size()
-            << " triangles), " << rate << " Hz for " << duration << " s, brush radius " << number(radius)
-            << "\n";
+            << " triangles), " << rate << " Hz for " << duration << " s, brush radius "
+            << number(radius) << "\n";
   HapticLoop loop(*device, contact, loop_options);
   Progress progress("haptics");
   loop.start();
@@ -223,7 +237,8 @@ void run_haptics(const RunArgs& a) {
     const ContactEvent& now = loop.display().read();
     char line[120];
     std::snprintf(line, sizeof line, "%5.1f s  %s  force %.2f N  %zu samples painted", now.t_s,
-                  now.contact ? "touching" : "free    ", now.force_n.norm(), paint.painted().size());
+                  now.contact ? "touching" : "free    ", now.force_n.norm(),
+                  paint.painted().size());
     progress.stage(line);
   }
   const LoopReport r = loop.wait();
@@ -248,12 +263,14 @@ void run_haptics(const RunArgs& a) {
             {"paint_latency_us", percentiles_json(paint.latency_us())}};
   outputs.commit();
 
-  std::printf("  %zu ticks, %zu missed deadlines; real-time priority: %s\n", r.ticks, r.missed_deadlines,
-              r.realtime ? "yes" : ("no (" + r.realtime_note + ")").c_str());
-  std::printf("  period error (us): p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n", r.period_error_us.p50,
-              r.period_error_us.p99, r.period_error_us.p999, r.period_error_us.max);
-  std::printf("  step compute (us): p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n", r.step_compute_us.p50,
-              r.step_compute_us.p99, r.step_compute_us.p999, r.step_compute_us.max);
+  std::printf("  %zu ticks, %zu missed deadlines; real-time priority: %s\n", r.ticks,
+              r.missed_deadlines, r.realtime ? "yes" : ("no (" + r.realtime_note + ")").c_str());
+  std::printf("  period error (us): p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n",
+              r.period_error_us.p50, r.period_error_us.p99, r.period_error_us.p999,
+              r.period_error_us.max);
+  std::printf("  step compute (us): p50 %.1f  p99 %.1f  p99.9 %.1f  max %.1f\n",
+              r.step_compute_us.p50, r.step_compute_us.p99, r.step_compute_us.p999,
+              r.step_compute_us.max);
   std::printf("  painted %zu samples in %zu strokes; contact to paint in the kernel p50 %.1f ms\n",
               painted.size(), paint.strokes(), 1e-3 * paint.latency_us().p50);
   std::printf("  stopped: %s\n", r.stop_reason.c_str());
@@ -266,19 +283,26 @@ void run_haptics(const RunArgs& a) {
 }  // namespace
 
 void add_haptics_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("haptics", "Paint with a force-feedback device (or the simulated one)");
+  CLI::App* cmd =
+      app.add_subcommand("haptics", "Paint with a force-feedback device (or the simulated one)");
   cmd->require_subcommand(1);
   cmd->add_subcommand("list", "The devices found, and what each can do")->callback(run_list);
   auto args = std::make_shared<RunArgs>();
-  CLI::App* run = cmd->add_subcommand("run", "Run the 1 kHz force loop and the paint loop on a model");
+  CLI::App* run =
+      cmd->add_subcommand("run", "Run the 1 kHz force loop and the paint loop on a model");
   run->add_option("model", args->model, "Mesh to paint (STL, OBJ, PLY, OFF, 3MF)")->required();
-  run->add_option("--device", args->device, "sim, falcon, spacemouse or openhaptics")->capture_default_str();
-  run->add_option("--firmware", args->firmware, "The Falcon's firmware: your own copy (never bundled)");
-  run->add_option("--replay", args->replay, "With the simulated device: play back a recorded session");
-  run->add_option("--record", args->record, "Write what was painted as a session (strokes with forces and buttons)");
+  run->add_option("--device", args->device, "sim, falcon, spacemouse or openhaptics")
+      ->capture_default_str();
+  run->add_option("--firmware", args->firmware,
+                  "The Falcon's firmware: your own copy (never bundled)");
+  run->add_option("--replay", args->replay,
+                  "With the simulated device: play back a recorded session");
+  run->add_option("--record", args->record,
+                  "Write what was painted as a session (strokes with forces and buttons)");
   run->add_option("-o,--output", args->output, "Write the painted model (.3mf)");
   run->add_option("--duration", args->duration, "Seconds to run")->capture_default_str();
-  run->add_option("--radius", args->radius, "Brush radius, model units (default 2% of the model's size)");
+  run->add_option("--radius", args->radius,
+                  "Brush radius, model units (default 2% of the model's size)");
   run->add_option("--material", args->material, "Paint material, 1..15")->capture_default_str();
   run->add_option("--rate", args->rate, "Force loop rate, Hz")->capture_default_str();
   run->add_option("--zoom", args->zoom,
@@ -286,7 +310,8 @@ void add_haptics_command(CLI::App& app) {
                   "by this factor")
       ->capture_default_str();
   run->add_option("--watchdog-ms", args->watchdog,
-                  "Stop (zero force) when a tick is later than this")->capture_default_str();
+                  "Stop (zero force) when a tick is later than this")
+      ->capture_default_str();
   run->add_flag("--no-realtime", args->no_realtime, "Do not ask for real-time priority");
   run->add_option("--report", args->report, "Write the timing summary as JSON");
   run->callback([args] { run_haptics(*args); });

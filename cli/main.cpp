@@ -1,8 +1,7 @@
 // shotpaint: paint material regions on meshes for multi-shot molding.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-
-#include <CLI/CLI.hpp>
 
 #include "commands.h"
 #include "shotpaint/geometry/errors.h"

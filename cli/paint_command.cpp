@@ -3,12 +3,12 @@
 
 #include "cli_support.h"
 #include "commands.h"
+#include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/io/colored_obj.h"
 #include "shotpaint/geometry/io/colored_ply.h"
-#include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/io/materials_file.h"
 #include "shotpaint/geometry/io/painted_3mf.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/preprocess.h"
 
 namespace shotpaint::cli {
@@ -33,7 +33,8 @@ void run_paint(const PaintArgs& a) {
         throw InvalidInputError(a.strokes + ": line " + std::to_string(s.line) + ": material " +
                                 std::to_string(int{s.material}) +
                                 " cannot be saved in a 3MF (PrusaSlicer's painting carries "
-                                "materials 0.." + std::to_string(kMaterialsIn3mf - 1) + ")");
+                                "materials 0.." +
+                                std::to_string(kMaterialsIn3mf - 1) + ")");
       }
     }
   }
@@ -81,7 +82,9 @@ void run_paint(const PaintArgs& a) {
   print_summary(std::cout, report);
   std::cout << "  wrote";
   for (std::size_t k = 0; k < outputs.size(); ++k) {
-    std::cout << (k == 0 ? " " : k + 1 == outputs.size() ? " and " : ", ")
+    std::cout << (k == 0                    ? " "
+                  : k + 1 == outputs.size() ? " and "
+                                            : ", ")
               << outputs[k].get<std::string>();
   }
   std::cout << "\n";
@@ -92,7 +95,8 @@ void run_paint(const PaintArgs& a) {
 void add_paint_command(CLI::App& app) {
   auto args = std::make_shared<PaintArgs>();
   CLI::App* cmd = app.add_subcommand("paint", "Paint a mesh with a recorded stroke session");
-  cmd->add_option("input", args->input, "Mesh to paint: STL, OBJ, PLY, OFF or 3MF (3MF keeps its painting)")
+  cmd->add_option("input", args->input,
+                  "Mesh to paint: STL, OBJ, PLY, OFF or 3MF (3MF keeps its painting)")
       ->required();
   cmd->add_option("--strokes", args->strokes, "Stroke session, JSON Lines (one sample per line)")
       ->required();
@@ -112,7 +116,8 @@ void add_paint_command(CLI::App& app) {
                   "A sample touches the surface within this fraction of its radius")
       ->capture_default_str();
   cmd->add_flag("--preprocess", args->preprocess,
-                "Flip and collapse edges of long thin triangles first (surface kept within 1e-4 of its size)");
+                "Flip and collapse edges of long thin triangles first (surface kept within 1e-4 of "
+                "its size)");
   cmd->add_flag("--json", args->json, "Print the summary as JSON");
   cmd->callback([args] { run_paint(*args); });
 }

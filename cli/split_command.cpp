@@ -4,9 +4,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cli_support.h"
 #include "commands.h"
@@ -55,7 +54,8 @@ BodiesCadFormat cad_format(const fs::path& p) {
   const std::string ext = lower_extension(p);
   if (ext == ".step" || ext == ".stp") return BodiesCadFormat::kStep;
   if (ext == ".iges" || ext == ".igs") return BodiesCadFormat::kIges;
-  throw InvalidInputError("-o " + p.string() + ": the bodies are written as .step/.stp or .iges/.igs");
+  throw InvalidInputError("-o " + p.string() +
+                          ": the bodies are written as .step/.stp or .iges/.igs");
 }
 
 // Both routes: paint the loaded part with the strokes (if given) and take
@@ -70,7 +70,8 @@ MaterialTable paint_loaded(const SplitArgs& a, LoadedPart& painted) {
 // output is a 3MF (a STEP of meshes is not written yet).
 void run_mesh_split(const SplitArgs& a, SplitOptions options) {
   if (lower_extension(a.output) != ".3mf") {
-    throw InvalidInputError("-o " + a.output + ": a mesh's bodies are written as .3mf (STEP is for "
+    throw InvalidInputError("-o " + a.output +
+                            ": a mesh's bodies are written as .3mf (STEP is for "
                             "CAD parts)");
   }
   if (!a.three_mf.empty()) throw InvalidInputError("--3mf: -o already writes the 3MF for a mesh");
@@ -106,7 +107,8 @@ void run_mesh_split(const SplitArgs& a, SplitOptions options) {
 void run_split(const SplitArgs& a) {
   // Everything that can be checked before the work is checked first.
   if (a.paint.empty() == a.strokes.empty()) {
-    throw InvalidInputError("split: give the painting either as --paint PAINTED.3mf or as --strokes STROKES.jsonl");
+    throw InvalidInputError(
+        "split: give the painting either as --paint PAINTED.3mf or as --strokes STROKES.jsonl");
   }
   SplitOptions options;
   options.mode = parse_split_mode(a.mode, "--mode");
@@ -114,7 +116,8 @@ void run_split(const SplitArgs& a) {
   check_thickness(options.thickness, "--thickness");
   if (!a.direction.empty()) options.direction = parse_direction(a.direction);
   TessellationOptions tessellation;
-  if (!a.deflection.empty()) tessellation.linear_deflection = parse_number("--deflection", a.deflection);
+  if (!a.deflection.empty())
+    tessellation.linear_deflection = parse_number("--deflection", a.deflection);
   if (!is_cad(a.input)) {
     run_mesh_split(a, options);
     return;
@@ -192,11 +195,13 @@ void add_split_command(CLI::App& app) {
                   "skin: a skin under each painted region (overmold); cut: cut through along "
                   "each boundary")
       ->capture_default_str();
-  cmd->add_option("--thickness", args->thickness, "Skin thickness, model units")->capture_default_str();
+  cmd->add_option("--thickness", args->thickness, "Skin thickness, model units")
+      ->capture_default_str();
   cmd->add_option("--direction", args->direction,
                   "Cut mode: sweep direction x,y,z (default: each region's mean normal)");
-  cmd->add_option("-o,--output", args->output,
-                  "The bodies: STEP (.step/.stp) or IGES (.iges/.igs) for a CAD part, 3MF for a mesh")
+  cmd->add_option(
+         "-o,--output", args->output,
+         "The bodies: STEP (.step/.stp) or IGES (.iges/.igs) for a CAD part, 3MF for a mesh")
       ->required();
   cmd->add_option("--3mf", args->three_mf, "Also write the bodies as a 3MF, one object per body");
   cmd->add_option("--stl-dir", args->stl_dir, "Also write one STL per body into this folder");

@@ -34,13 +34,20 @@ nlohmann::json report_json(const SplitReport& r, const std::vector<SkinThickness
                            const nlohmann::json& steps) {
   nlohmann::json bodies = nlohmann::json::array();
   for (const BodyReport& b : r.bodies) {
-    bodies.push_back({{"name", b.name}, {"material", b.material}, {"material_id", b.material_id},
-                      {"volume", b.volume}, {"valid", b.valid}, {"closed", b.closed}});
+    bodies.push_back({{"name", b.name},
+                      {"material", b.material},
+                      {"material_id", b.material_id},
+                      {"volume", b.volume},
+                      {"valid", b.valid},
+                      {"closed", b.closed}});
   }
   nlohmann::json thickness = nlohmann::json::array();
   for (const SkinThickness& t : skin) {
-    thickness.push_back({{"material", t.material}, {"samples", t.samples}, {"min", t.min},
-                         {"median", t.median}, {"max", t.max}});
+    thickness.push_back({{"material", t.material},
+                         {"samples", t.samples},
+                         {"min", t.min},
+                         {"median", t.median},
+                         {"max", t.max}});
   }
   return {{"bodies", bodies},
           {"skin_thickness", thickness},
@@ -64,8 +71,8 @@ void print_bodies(std::ostream& out, const SplitReport& report,
         << (b.closed ? ", closed" : ", OPEN") << "\n";
   }
   for (const SkinThickness& t : thickness) {
-    out << "  " << t.material << " skin thickness over " << t.samples << " rays: "
-        << number(t.min) << " to " << number(t.max) << " (median " << number(t.median) << ")\n";
+    out << "  " << t.material << " skin thickness over " << t.samples << " rays: " << number(t.min)
+        << " to " << number(t.max) << " (median " << number(t.median) << ")\n";
   }
   out << "  volumes sum to the part's within " << number(report.volume_sum_error)
       << " (relative); bodies overlap by " << number(report.overlap_volume) << "\n";

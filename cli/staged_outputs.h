@@ -132,7 +132,8 @@ class StagedOutputs {
 // Stage names on stderr when it is a terminal, as `paint` shows its strokes.
 class Progress {
  public:
-  explicit Progress(std::string command) : command_(std::move(command)), tty_(::isatty(STDERR_FILENO)) {}
+  explicit Progress(std::string command)
+      : command_(std::move(command)), tty_(::isatty(STDERR_FILENO)) {}
   void stage(const std::string& what) {
     if (!tty_) return;
     std::fprintf(stderr, "\r%s: %-50s", command_.c_str(), what.c_str());

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
@@ -48,19 +47,23 @@ std::string sci(double v) {
 // The report for people: the checks, the step times and the pictures.
 std::string report_markdown(const BrepSplitResult& r, const nlohmann::json& steps, bool pictures) {
   std::string md = "# Shotpaint demo: the toothbrush's grip as a two-shot molding\n\n";
-  md += "The bundled toothbrush handle (a B-rep made by Shotpaint, 190 mm) has a thumb pad and a "
-        "finger rest painted on its grip (`grip_strokes.jsonl`). The boundaries were smoothed onto "
-        "the part, and the part was split in skin mode: under each painted region a skin " +
-        fixed(kSkinThickness, 1) + " mm thick, the substrate the rest.\n\n";
-  if (pictures) md += "![painted part](painted.png)\n\n![split bodies, pulled apart](bodies.png)\n\n";
+  md +=
+      "The bundled toothbrush handle (a B-rep made by Shotpaint, 190 mm) has a thumb pad and a "
+      "finger rest painted on its grip (`grip_strokes.jsonl`). The boundaries were smoothed onto "
+      "the part, and the part was split in skin mode: under each painted region a skin " +
+      fixed(kSkinThickness, 1) + " mm thick, the substrate the rest.\n\n";
+  if (pictures)
+    md += "![painted part](painted.png)\n\n![split bodies, pulled apart](bodies.png)\n\n";
   md += "## Bodies\n\n| body | material | volume (mm³) | valid | closed |\n|---|---|---|---|---|\n";
   for (const BodyReport& b : r.report.bodies) {
     md += "| " + b.name + " | " + b.material + " | " + fixed(b.volume, 3) + " | " +
           (b.valid ? "yes" : "**no**") + " | " + (b.closed ? "yes" : "**no**") + " |\n";
   }
   md += "\n## Checks\n\n";
-  md += "- Part volume " + fixed(r.report.input_volume, 3) + " mm³; the bodies' volumes sum to it "
-        "within " + sci(r.report.volume_sum_error) + " (relative; the target is 1e-6).\n";
+  md += "- Part volume " + fixed(r.report.input_volume, 3) +
+        " mm³; the bodies' volumes sum to it "
+        "within " +
+        sci(r.report.volume_sum_error) + " (relative; the target is 1e-6).\n";
   md += "- Volume the bodies share, pair by pair: " + sci(r.report.overlap_volume) + " mm³.\n";
   for (const SkinThickness& t : r.skin_thickness) {
     md += "- " + t.material + " skin thickness, over " + std::to_string(t.samples) +
@@ -70,7 +73,8 @@ std::string report_markdown(const BrepSplitResult& r, const nlohmann::json& step
   md += "\n## Steps\n\n| step | seconds |\n|---|---|\n";
   double total = 0.0;
   for (const nlohmann::json& s : steps) {
-    md += "| " + s["step"].get<std::string>() + " | " + fixed(s["seconds"].get<double>(), 2) + " |\n";
+    md +=
+        "| " + s["step"].get<std::string>() + " | " + fixed(s["seconds"].get<double>(), 2) + " |\n";
     total += s["seconds"].get<double>();
   }
   md += "| **all** | **" + fixed(total, 2) + "** |\n";
@@ -130,7 +134,7 @@ void run_toothbrush_demo(const fs::path& folder) {
   clock.begin("");
 
   write_text_file(folder / "report.json",
-             report_json(result.report, result.skin_thickness, steps).dump(2) + "\n");
+                  report_json(result.report, result.skin_thickness, steps).dump(2) + "\n");
   write_text_file(folder / "report.md", report_markdown(result, steps, pictures));
 
   std::cout << "\n" << result.report.bodies.size() << " bodies (mm, mm3):\n";

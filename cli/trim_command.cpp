@@ -18,9 +18,9 @@
 #include "cli_support.h"
 #include "commands.h"
 #include "shotpaint/geometry/boundary/boundary_trim.h"
+#include "shotpaint/geometry/boundary/trim_resolution.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/io/painted_3mf.h"
-#include "shotpaint/geometry/boundary/trim_resolution.h"
 
 namespace shotpaint::cli {
 namespace {

@@ -139,7 +139,9 @@ ShadedNormals::ShadedNormals(const TriangleMesh& mesh, const ShadingOptions& opt
         nodes_, order_, 0, n, kLeafSize,
         [&](std::uint32_t v) -> const Vec3& { return mesh_.positions[v]; },
         [&](Box3& box, std::uint32_t v) { box.extend(mesh_.positions[v]); },
-        [&](std::uint32_t index, std::uint32_t begin, std::uint32_t end) { add_moments(index, begin, end); });
+        [&](std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
+          add_moments(index, begin, end);
+        });
   }
 }
 
@@ -218,7 +220,8 @@ void ShadedNormals::add_moments(std::uint32_t index, std::uint32_t begin, std::u
 // expanded in the moments: with y about the origin and d = c - origin,
 // q = A + 2 y.d - |y|^2, A = r^2 - |d|^2, so
 // sum n q^2 = A^2 s0 + 4 [d^T m_i d] + s4 + 4 A s1 d - 2 A s2 - 4 s3 d.
-Vec3 ShadedNormals::weighted_sum(const Moments& m, const Vec3& centre, double r2, bool smooth) const {
+Vec3 ShadedNormals::weighted_sum(const Moments& m, const Vec3& centre, double r2,
+                                 bool smooth) const {
   if (!smooth) return m.s0;
   const Vec3 d = centre - m.origin;
   const double a = r2 - d.squaredNorm();
@@ -256,7 +259,8 @@ Vec3 ShadedNormals::in_sphere(const SurfaceHit& contact, double radius) const {
     if (node.moments != 0xFFFFFFFFu) {
       // The box's farthest corner from the centre inside the sphere: every
       // vertex below counts, and the moments give their sum.
-      const Vec3 far = (node.box.min - centre).cwiseAbs().cwiseMax((node.box.max - centre).cwiseAbs());
+      const Vec3 far =
+          (node.box.min - centre).cwiseAbs().cwiseMax((node.box.max - centre).cwiseAbs());
       if (far.squaredNorm() < r2) {
         sum += weighted_sum(moments_[node.moments], centre, r2, smooth);
         continue;

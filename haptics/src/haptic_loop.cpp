@@ -55,8 +55,9 @@ namespace {
 const LoopOptions& checked(const LoopOptions& o) {
   if (!positive(o.rate_hz) || !positive(o.watchdog_ms) || !(o.duration_s >= 0.0) ||
       !std::isfinite(o.duration_s)) {
-    throw InvalidInputError("haptic loop: the rate and the watchdog must be positive, the "
-                            "duration non-negative");
+    throw InvalidInputError(
+        "haptic loop: the rate and the watchdog must be positive, the "
+        "duration non-negative");
   }
   return o;
 }
@@ -101,8 +102,8 @@ void HapticLoop::start() {
     pthread_attr_destroy(&attr);
     if (error != 0) {
       report_.realtime_note = std::string("real-time priority (SCHED_FIFO ") +
-                              std::to_string(options_.realtime_priority) + ") refused: " +
-                              std::strerror(error) + "; running at normal priority";
+                              std::to_string(options_.realtime_priority) +
+                              ") refused: " + std::strerror(error) + "; running at normal priority";
     }
   } else {
     report_.realtime_note = "real-time priority not asked for";
@@ -134,15 +135,17 @@ void HapticLoop::run() {
   // sleeps up by its default 50 us slack.
   int policy = SCHED_OTHER;
   sched_param param{};
-  report_.realtime = pthread_getschedparam(pthread_self(), &policy, &param) == 0 && policy == SCHED_FIFO;
+  report_.realtime =
+      pthread_getschedparam(pthread_self(), &policy, &param) == 0 && policy == SCHED_FIFO;
   if (!report_.realtime) prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   const DeviceCapabilities& caps = device_.capabilities();
   const auto period = std::int64_t(std::llround(1e9 / options_.rate_hz));
   const double dt = 1.0 / options_.rate_hz;
   const auto watchdog = std::int64_t(options_.watchdog_ms * 1e6);
   const std::uint64_t last_tick =
-      options_.duration_s > 0.0 ? std::uint64_t(std::llround(options_.duration_s * options_.rate_hz))
-                                : UINT64_MAX;
+      options_.duration_s > 0.0
+          ? std::uint64_t(std::llround(options_.duration_s * options_.rate_hz))
+          : UINT64_MAX;
   const std::int64_t start = now_ns();
   std::int64_t deadline = start;
   Vec3 force = Vec3::Zero();

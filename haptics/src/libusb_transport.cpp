@@ -15,7 +15,6 @@
 namespace shotpaint::haptics {
 namespace {
 
-
 // Bulk reads of an FTDI chip come in 64-byte packets; a few kilobytes hold
 // any read the device code asks for in one go.
 constexpr std::size_t kReadCapacity = 4096;

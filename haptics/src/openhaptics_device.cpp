@@ -133,8 +133,8 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsOptions& options) : option
   force_hold_ns_ = static_cast<std::int64_t>(options_.force_hold_ms * 1e6);
   calibration_.store(static_cast<int>(OpenHapticsCalibration::kUpdating));
   const std::string& path = options_.library_path;
-  const std::string device =
-      options_.device_name.empty() ? std::string("the default device") : "\"" + options_.device_name + "\"";
+  const std::string device = options_.device_name.empty() ? std::string("the default device")
+                                                          : "\"" + options_.device_name + "\"";
   try {
     ::dlerror();
     library_ = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -150,11 +150,13 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsOptions& options) : option
     Runtime& hd = *hd_;
     hd.drain_errors();
 
-    handle_ = hd.hdInitDevice(options_.device_name.empty() ? nullptr : options_.device_name.c_str());
+    handle_ =
+        hd.hdInitDevice(options_.device_name.empty() ? nullptr : options_.device_name.c_str());
     HDErrorInfo e = hd.hdGetError();
     if (e.errorCode != HD_SUCCESS || handle_ == HD_INVALID_HANDLE) {
-      throw DeviceError("OpenHaptics could not open " + device + ": hdInitDevice failed with " +
-                        (e.errorCode != HD_SUCCESS ? hd.describe(e) : std::string("no error given")));
+      throw DeviceError(
+          "OpenHaptics could not open " + device + ": hdInitDevice failed with " +
+          (e.errorCode != HD_SUCCESS ? hd.describe(e) : std::string("no error given")));
     }
     hd.hdMakeCurrentDevice(handle_);
 
@@ -167,23 +169,26 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsOptions& options) : option
     hd.hdGetIntegerv(HD_CALIBRATION_STYLE, &style);
     const char* model = hd.hdGetString(HD_DEVICE_MODEL_TYPE);
     if ((e = hd.hdGetError()).errorCode != HD_SUCCESS) {
-      throw DeviceError("OpenHaptics could not read the limits of " + device + ": " + hd.describe(e));
+      throw DeviceError("OpenHaptics could not read the limits of " + device + ": " +
+                        hd.describe(e));
     }
-    capabilities_.name = std::string(model != nullptr && *model != '\0' ? model : "OpenHaptics device") +
-                         " (OpenHaptics)";
+    capabilities_.name =
+        std::string(model != nullptr && *model != '\0' ? model : "OpenHaptics device") +
+        " (OpenHaptics)";
     double smallest_side_mm = INFINITY;
     for (int k = 0; k < 3; ++k) {
       workspace_centre_mm_[k] = 0.5 * (box[k] + box[k + 3]);
       smallest_side_mm = std::min(smallest_side_mm, box[k + 3] - box[k]);
     }
-    if (!(max_force > 0.0) || !std::isfinite(max_force) || !(stiffness >= 0.0) || !std::isfinite(stiffness) ||
-        !(damping >= 0.0) || !std::isfinite(damping) || !(smallest_side_mm > 0.0) ||
-        !std::isfinite(smallest_side_mm) || !std::isfinite(workspace_centre_mm_[0] + workspace_centre_mm_[1] +
-                                                            workspace_centre_mm_[2])) {
-      throw DeviceError("OpenHaptics device " + capabilities_.name + " reports unusable limits: max force " +
-                        number(max_force) + " N, stiffness " + number(stiffness) + " N/mm, damping " +
-                        number(damping) + " N s/mm, smallest workspace side " + number(smallest_side_mm) +
-                        " mm");
+    if (!(max_force > 0.0) || !std::isfinite(max_force) || !(stiffness >= 0.0) ||
+        !std::isfinite(stiffness) || !(damping >= 0.0) || !std::isfinite(damping) ||
+        !(smallest_side_mm > 0.0) || !std::isfinite(smallest_side_mm) ||
+        !std::isfinite(workspace_centre_mm_[0] + workspace_centre_mm_[1] +
+                       workspace_centre_mm_[2])) {
+      throw DeviceError("OpenHaptics device " + capabilities_.name +
+                        " reports unusable limits: max force " + number(max_force) +
+                        " N, stiffness " + number(stiffness) + " N/mm, damping " + number(damping) +
+                        " N s/mm, smallest workspace side " + number(smallest_side_mm) + " mm");
     }
     capabilities_.force_output = true;
     capabilities_.max_force_n = max_force;
@@ -201,7 +206,8 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsOptions& options) : option
 
     hd.hdEnable(HD_FORCE_OUTPUT);
     hd.hdEnable(HD_MAX_FORCE_CLAMPING);  // the runtime's own clamp, behind ours
-    callback_ = hd.hdScheduleAsynchronous(&OpenHapticsDevice::servo_callback, this, HD_MAX_SCHEDULER_PRIORITY);
+    callback_ = hd.hdScheduleAsynchronous(&OpenHapticsDevice::servo_callback, this,
+                                          HD_MAX_SCHEDULER_PRIORITY);
     if ((e = hd.hdGetError()).errorCode != HD_SUCCESS) {
       throw DeviceError("OpenHaptics could not schedule the servo callback for " + device + ": " +
                         hd.describe(e));
@@ -212,11 +218,13 @@ OpenHapticsDevice::OpenHapticsDevice(const OpenHapticsOptions& options) : option
     if ((e = hd.hdGetError()).errorCode != HD_SUCCESS) {
       throw DeviceError("the OpenHaptics scheduler would not start: " + hd.describe(e));
     }
-    const std::int64_t deadline = now_ns() + static_cast<std::int64_t>(options_.startup_timeout_ms * 1e6);
+    const std::int64_t deadline =
+        now_ns() + static_cast<std::int64_t>(options_.startup_timeout_ms * 1e6);
     while (frames_.load(std::memory_order_acquire) == 0) {
       if (now_ns() > deadline) {
-        throw DeviceError("the OpenHaptics scheduler started but its servo thread did not call back within " +
-                          number(options_.startup_timeout_ms) + " ms");
+        throw DeviceError(
+            "the OpenHaptics scheduler started but its servo thread did not call back within " +
+            number(options_.startup_timeout_ms) + " ms");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
@@ -252,9 +260,8 @@ unsigned int OpenHapticsDevice::servo_frame() {
   const ForceCommand& command = forces_.read();
   // Zero unless everything is well and exchange() spoke recently: a loop
   // that stalls must not leave the stylus pushing.
-  if (calibrated && !zero_force_.load() &&
-      error_code_.load(std::memory_order_relaxed) == 0 && command.clock_ns != 0 &&
-      now - command.clock_ns <= force_hold_ns_) {
+  if (calibrated && !zero_force_.load() && error_code_.load(std::memory_order_relaxed) == 0 &&
+      command.clock_ns != 0 && now - command.clock_ns <= force_hold_ns_) {
     safe_copy(command.force_n, capabilities_.max_force_n, force);
   }
   hd.hdSetDoublev(HD_CURRENT_FORCE, force);
@@ -291,8 +298,9 @@ DeviceState OpenHapticsDevice::exchange(const Vec3& force_n) {
   if (!failure_.empty()) throw DeviceError(failure_);
   if (const std::uint32_t code = error_code_.load(std::memory_order_acquire); code != 0) {
     zero_force_.store(true);
-    failure_ = "the OpenHaptics device " + capabilities_.name + " stopped: a servo frame failed with " +
-               hd_->describe(HDErrorInfo{code, error_internal_.load(std::memory_order_relaxed), handle_});
+    failure_ =
+        "the OpenHaptics device " + capabilities_.name + " stopped: a servo frame failed with " +
+        hd_->describe(HDErrorInfo{code, error_internal_.load(std::memory_order_relaxed), handle_});
     throw DeviceError(failure_);
   }
   const std::int64_t now = now_ns();
@@ -305,7 +313,8 @@ DeviceState OpenHapticsDevice::exchange(const Vec3& force_n) {
   const ServoSample& sample = samples_.read();
   if (now - sample.clock_ns > stall_timeout_ns_) {
     zero_force_.store(true);
-    failure_ = "the OpenHaptics device " + capabilities_.name + " stopped answering: no servo frame for " +
+    failure_ = "the OpenHaptics device " + capabilities_.name +
+               " stopped answering: no servo frame for " +
                number(1e-6 * static_cast<double>(now - sample.clock_ns)) + " ms";
     throw DeviceError(failure_);
   }
@@ -354,7 +363,9 @@ OpenHapticsCalibration OpenHapticsDevice::calibration() const {
   return static_cast<OpenHapticsCalibration>(calibration_.load(std::memory_order_relaxed));
 }
 
-std::uint64_t OpenHapticsDevice::servo_frames() const { return frames_.load(std::memory_order_acquire); }
+std::uint64_t OpenHapticsDevice::servo_frames() const {
+  return frames_.load(std::memory_order_acquire);
+}
 
 bool openhaptics_runtime_present(const std::string& library) {
   void* handle = ::dlopen(library.c_str(), RTLD_LAZY | RTLD_LOCAL);

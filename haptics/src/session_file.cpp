@@ -8,7 +8,8 @@
 
 namespace shotpaint::haptics {
 
-void write_session_jsonl(const std::filesystem::path& path, const std::vector<PaintedSample>& samples) {
+void write_session_jsonl(const std::filesystem::path& path,
+                         const std::vector<PaintedSample>& samples) {
   std::string text;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const PaintedSample& p = samples[k];
@@ -19,7 +20,8 @@ void write_session_jsonl(const std::filesystem::path& path, const std::vector<Pa
                               " has a non-finite value, a radius <= 0 or an unknown material");
     }
     if (k > 0 && p.stroke < samples[k - 1].stroke) {
-      throw InvalidInputError("session sample " + std::to_string(k) + " goes back to an earlier stroke");
+      throw InvalidInputError("session sample " + std::to_string(k) +
+                              " goes back to an earlier stroke");
     }
     nlohmann::json line = {{"stroke", p.stroke},
                            {"t", s.t},

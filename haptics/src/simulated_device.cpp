@@ -25,8 +25,9 @@ SimulatedDevice::SimulatedDevice(std::vector<Waypoint> path, const SimulatedOpti
   const HandModel& h = options_.hand;
   if (!positive(options_.tick_s) || !positive(h.mass_kg) || !positive(h.stiffness_n_per_m) ||
       !(h.damping_ns_per_m >= 0.0) || !std::isfinite(h.damping_ns_per_m)) {
-    throw InvalidInputError("simulated device: the tick, the hand's mass and stiffness must be "
-                            "positive, its damping non-negative");
+    throw InvalidInputError(
+        "simulated device: the tick, the hand's mass and stiffness must be "
+        "positive, its damping non-negative");
   }
   x_ = path_.front().position_m;
 }

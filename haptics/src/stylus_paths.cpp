@@ -8,11 +8,14 @@ namespace {
 void check(const StylusPathOptions& o) {
   for (double x : {o.press_depth, o.lift_height, o.approach_s}) {
     if (!(x > 0.0) || !std::isfinite(x)) {
-      throw InvalidInputError("stylus path: the press depth, lift height and approach time must be positive");
+      throw InvalidInputError(
+          "stylus path: the press depth, lift height and approach time must be positive");
     }
   }
-  if (!(o.dwell_s >= 0.0) || !std::isfinite(o.dwell_s) || !(o.pass_s > 0.0) || !std::isfinite(o.pass_s)) {
-    throw InvalidInputError("stylus path: the dwell time must not be negative, a pass must take some time");
+  if (!(o.dwell_s >= 0.0) || !std::isfinite(o.dwell_s) || !(o.pass_s > 0.0) ||
+      !std::isfinite(o.pass_s)) {
+    throw InvalidInputError(
+        "stylus path: the dwell time must not be negative, a pass must take some time");
   }
 }
 
@@ -21,7 +24,8 @@ Vec3 normal_near(const TriangleBvh& surface, const Vec3& p, Vec3* on_surface) {
   const SurfaceHit hit = surface.closest_point(p);
   const TriangleMesh& m = surface.mesh();
   const Tri& t = m.triangles[hit.triangle];
-  const Vec3 n = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+  const Vec3 n =
+      (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
   *on_surface = hit.point;
   return n.norm() > 0.0 ? Vec3(n.normalized()) : Vec3::UnitZ();
 }
@@ -46,7 +50,8 @@ std::vector<Waypoint> stroke_across_top(const TriangleBvh& surface, const Worksp
     // Pass k / 50, a fiftieth of the way per point; odd passes come back.
     const double along = double(k % 50) / 50.0;
     const double u = 0.1 + 0.8 * ((k / 50) % 2 == 0 ? along : 1.0 - along);
-    const Vec3 probe(box.min.x() + u * (box.max.x() - box.min.x()), 0.5 * (box.min.y() + box.max.y()), above);
+    const Vec3 probe(box.min.x() + u * (box.max.x() - box.min.x()),
+                     0.5 * (box.min.y() + box.max.y()), above);
     Vec3 p;
     const Vec3 n = normal_near(surface, probe, &p);
     const double t = o.approach_s + stroke_s * k / kPoints;
@@ -79,9 +84,9 @@ std::vector<Waypoint> replay_path(const std::vector<Stroke>& strokes, const Tria
     path.push_back({start - o.approach_s, mapping.to_device(p + o.lift_height * n), 0});
     for (const StrokeSample& x : s.samples) {
       n = normal_near(surface, x.position, &p);
-      path.push_back({std::max(x.t - t0, path.back().t_s + (path.back().buttons ? 0.0 : o.approach_s)),
-                      mapping.to_device(p - o.press_depth * n),
-                      o.paint_buttons});
+      path.push_back(
+          {std::max(x.t - t0, path.back().t_s + (path.back().buttons ? 0.0 : o.approach_s)),
+           mapping.to_device(p - o.press_depth * n), o.paint_buttons});
     }
     path.push_back({path.back().t_s + o.dwell_s, path.back().position_m, o.paint_buttons});
     path.push_back({path.back().t_s + 1e-9, path.back().position_m, 0});

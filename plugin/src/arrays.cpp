@@ -12,7 +12,8 @@ namespace {
 void require_rows_of_three(const py::array& a, const std::string& what) {
   if (a.ndim() != 2 || a.shape(1) != 3) {
     std::string shape = "(";
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    for (py::ssize_t k = 0; k < a.ndim(); ++k)
+      shape += (k ? ", " : "") + std::to_string(a.shape(k));
     throw InvalidInputError(what + " must be an array of shape (n, 3), got shape " + shape +
                             (a.ndim() == 1 ? ",)" : ")"));
   }

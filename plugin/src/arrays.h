@@ -13,7 +13,8 @@
 namespace shotpaint::python {
 
 using PointArray = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
-using IndexArray = pybind11::array_t<std::int64_t, pybind11::array::c_style | pybind11::array::forcecast>;
+using IndexArray =
+    pybind11::array_t<std::int64_t, pybind11::array::c_style | pybind11::array::forcecast>;
 
 // (n, 3) finite coordinates; throws InvalidInputError naming `what` and the
 // first bad row otherwise.

@@ -8,13 +8,13 @@
 
 #include "arrays.h"
 #include "bindings.h"
-#include "shotpaint/export/formats/bodies_3mf.h"
-#include "shotpaint/export/formats/bodies_stl.h"
+#include "material_lists.h"
 #include "shotpaint/export/cad/bodies_step.h"
 #include "shotpaint/export/cad/body_meshes.h"
-#include "shotpaint/export/cad/split_painted_part.h"
 #include "shotpaint/export/cad/brep_text.h"
-#include "material_lists.h"
+#include "shotpaint/export/cad/split_painted_part.h"
+#include "shotpaint/export/formats/bodies_3mf.h"
+#include "shotpaint/export/formats/bodies_stl.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
 #include "split_reports.h"
@@ -72,71 +72,92 @@ TessellationOptions tessellation_of(double linear_deflection) {
 
 void bind_cad(py::module_& m) {
   py::class_<BrepPart>(m, "CadPart")
-      .def_static("read", [](const std::filesystem::path& path) {
-        py::gil_scoped_release unlocked;
-        return read_brep_part(path);
-      })
-      .def_static("from_brep_text", [](const std::string& text) {
-        py::gil_scoped_release unlocked;
-        return part_from_brep_text(text);
-      })
+      .def_static("read",
+                  [](const std::filesystem::path& path) {
+                    py::gil_scoped_release unlocked;
+                    return read_brep_part(path);
+                  })
+      .def_static("from_brep_text",
+                  [](const std::string& text) {
+                    py::gil_scoped_release unlocked;
+                    return part_from_brep_text(text);
+                  })
       .def("brep_text", [](const BrepPart& p) { return brep_text_of(p); })
       .def_property_readonly("solid_count", &BrepPart::solid_count)
       .def_property_readonly("face_count", &BrepPart::face_count)
       .def_property_readonly("volume", &BrepPart::volume)
-      .def_property_readonly("bounds", [](const BrepPart& p) {
-        const Box3 b = p.bounds();
-        return py::make_tuple(to_array(std::vector<Vec3>{b.min}), to_array(std::vector<Vec3>{b.max}));
-      })
-      .def("check", [](const BrepPart& p, const std::string& what) { require_valid_solids(p, what); },
-           py::arg("what"));
+      .def_property_readonly("bounds",
+                             [](const BrepPart& p) {
+                               const Box3 b = p.bounds();
+                               return py::make_tuple(to_array(std::vector<Vec3>{b.min}),
+                                                     to_array(std::vector<Vec3>{b.max}));
+                             })
+      .def(
+          "check",
+          [](const BrepPart& p, const std::string& what) { require_valid_solids(p, what); },
+          py::arg("what"));
 
   py::class_<TessellatedPart>(m, "Tessellation")
-      .def_property_readonly("points", [](const TessellatedPart& t) { return to_array(t.mesh.positions); })
-      .def_property_readonly("triangles", [](const TessellatedPart& t) { return to_array(t.mesh.triangles); })
-      .def_property_readonly("face_of", [](const TessellatedPart& t) { return to_array(t.face_of); })
+      .def_property_readonly("points",
+                             [](const TessellatedPart& t) { return to_array(t.mesh.positions); })
+      .def_property_readonly("triangles",
+                             [](const TessellatedPart& t) { return to_array(t.mesh.triangles); })
+      .def_property_readonly("face_of",
+                             [](const TessellatedPart& t) { return to_array(t.face_of); })
       .def_readonly("linear_deflection", &TessellatedPart::linear_deflection);
-  m.def("tessellate", [](const BrepPart& part, double linear_deflection) {
-    py::gil_scoped_release unlocked;
-    return tessellate(part, tessellation_of(linear_deflection));
-  }, py::arg("part"), py::arg("linear_deflection"));
+  m.def(
+      "tessellate",
+      [](const BrepPart& part, double linear_deflection) {
+        py::gil_scoped_release unlocked;
+        return tessellate(part, tessellation_of(linear_deflection));
+      },
+      py::arg("part"), py::arg("linear_deflection"));
 
   py::class_<BrepSplitResult>(m, "CadSplit")
       .def("bodies", [](const BrepSplitResult& r) { return bodies_of(r.bodies); })
-      .def("report", [](const BrepSplitResult& r) {
-        py::dict d = to_dict(r.report);
-        py::list skins;
-        for (const SkinThickness& s : r.skin_thickness) {
-          py::dict t;
-          t["material"] = s.material;
-          t["samples"] = s.samples;
-          t["min"] = s.min;
-          t["median"] = s.median;
-          t["max"] = s.max;
-          skins.append(t);
-        }
-        d["skin_thickness"] = skins;
-        return d;
-      })
-      .def("write_cad", [](const BrepSplitResult& r, const std::filesystem::path& path, const std::string& format) {
-        BodiesCadOptions o;
-        if (format == "step") {
-          o.format = BodiesCadFormat::kStep;
-        } else if (format == "iges") {
-          o.format = BodiesCadFormat::kIges;
-        } else {
-          throw InvalidInputError("format: \"" + format + "\" is neither step nor iges");
-        }
-        py::gil_scoped_release unlocked;
-        write_bodies_cad(path, r.bodies, o);
-      }, py::arg("path"), py::arg("format"))
-      .def("write_meshes", [](const BrepSplitResult& r, const std::filesystem::path& three_mf,
-                              const std::filesystem::path& stl_folder, double linear_deflection) {
-        py::gil_scoped_release unlocked;
-        const std::vector<MeshBody> meshes = body_meshes(r.bodies, tessellation_of(linear_deflection));
-        if (!three_mf.empty()) write_bodies_3mf(three_mf, meshes);
-        if (!stl_folder.empty()) write_bodies_stl(stl_folder, meshes);
-      }, py::arg("three_mf"), py::arg("stl_folder"), py::arg("linear_deflection"));
+      .def("report",
+           [](const BrepSplitResult& r) {
+             py::dict d = to_dict(r.report);
+             py::list skins;
+             for (const SkinThickness& s : r.skin_thickness) {
+               py::dict t;
+               t["material"] = s.material;
+               t["samples"] = s.samples;
+               t["min"] = s.min;
+               t["median"] = s.median;
+               t["max"] = s.max;
+               skins.append(t);
+             }
+             d["skin_thickness"] = skins;
+             return d;
+           })
+      .def(
+          "write_cad",
+          [](const BrepSplitResult& r, const std::filesystem::path& path,
+             const std::string& format) {
+            BodiesCadOptions o;
+            if (format == "step") {
+              o.format = BodiesCadFormat::kStep;
+            } else if (format == "iges") {
+              o.format = BodiesCadFormat::kIges;
+            } else {
+              throw InvalidInputError("format: \"" + format + "\" is neither step nor iges");
+            }
+            py::gil_scoped_release unlocked;
+            write_bodies_cad(path, r.bodies, o);
+          },
+          py::arg("path"), py::arg("format"))
+      .def(
+          "write_meshes",
+          [](const BrepSplitResult& r, const std::filesystem::path& three_mf,
+             const std::filesystem::path& stl_folder, double linear_deflection) {
+            py::gil_scoped_release unlocked;
+            const std::vector<MeshBody> meshes =
+                body_meshes(r.bodies, tessellation_of(linear_deflection));
+            if (!three_mf.empty()) write_bodies_3mf(three_mf, meshes);
+            if (!stl_folder.empty()) write_bodies_stl(stl_folder, meshes);
+          },
+          py::arg("three_mf"), py::arg("stl_folder"), py::arg("linear_deflection"));
 
   m.def("split_cad", &split_cad, py::arg("part"), py::arg("tessellation"), py::arg("painting"),
         py::arg("materials"), py::arg("mode"), py::arg("thickness"), py::arg("direction"),

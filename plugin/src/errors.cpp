@@ -2,11 +2,12 @@
 // message. Every class derives from shotpaint's Error and also from the
 // built-in one a Python user would catch: ValueError for bad input and
 // malformed files, OSError for files that cannot be read or written.
+#include "shotpaint/geometry/errors.h"
+
 #include <Python.h>
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
-#include "shotpaint/geometry/errors.h"
 
 namespace py = pybind11;
 
@@ -33,10 +34,12 @@ PyObject* topology_class = nullptr;
 void bind_errors(py::module_& m) {
   error_class = new_class(m, "Error", py::make_tuple(py::handle(PyExc_Exception)));
   const py::handle base(error_class);
-  invalid_class = new_class(m, "InvalidInputError", py::make_tuple(base, py::handle(PyExc_ValueError)));
+  invalid_class =
+      new_class(m, "InvalidInputError", py::make_tuple(base, py::handle(PyExc_ValueError)));
   io_class = new_class(m, "IoError", py::make_tuple(base, py::handle(PyExc_OSError)));
   parse_class = new_class(m, "ParseError", py::make_tuple(base, py::handle(PyExc_ValueError)));
-  topology_class = new_class(m, "TopologyError", py::make_tuple(base, py::handle(PyExc_ValueError)));
+  topology_class =
+      new_class(m, "TopologyError", py::make_tuple(base, py::handle(PyExc_ValueError)));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -50,7 +50,8 @@ class HapticSession {
       throw InvalidInputError("material " + std::to_string(material) + " is not a paint (1.." +
                               std::to_string(kMaterialCount - 1) + ")");
     }
-    if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw InvalidInputError("rate must be positive");
+    if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
+      throw InvalidInputError("rate must be positive");
     const double tick_s = 1.0 / rate_hz;
     device_ = open(device, tick_s, firmware);
     const DeviceCapabilities& caps = device_->capabilities();
@@ -154,7 +155,8 @@ class HapticSession {
     }
     if (device == "falcon") {
       if (firmware.empty()) {
-        throw DeviceError("the Falcon needs its firmware: give your own copy (Shotpaint cannot ship it)");
+        throw DeviceError(
+            "the Falcon needs its firmware: give your own copy (Shotpaint cannot ship it)");
       }
       FalconOptions o;
       o.firmware_path = firmware;
@@ -169,7 +171,8 @@ class HapticSession {
       if (const char* lib = std::getenv("SHOTPAINT_OPENHAPTICS_LIB")) o.library_path = lib;
       return std::make_unique<OpenHapticsDevice>(o);
     }
-    throw InvalidInputError("device: \"" + device + "\" is none of sim, falcon, spacemouse, openhaptics");
+    throw InvalidInputError("device: \"" + device +
+                            "\" is none of sim, falcon, spacemouse, openhaptics");
   }
 
   PaintedMesh& painting_;
@@ -188,8 +191,9 @@ class HapticSession {
 
 void bind_haptics(py::module_& m) {
   // Absent, busy or unplugged devices: a shotpaint.Error the GUI can tell apart.
-  static PyObject* device_error = PyErr_NewException(
-      "_shotpaint.DeviceError", py::make_tuple(m.attr("Error"), py::handle(PyExc_OSError)).ptr(), nullptr);
+  static PyObject* device_error =
+      PyErr_NewException("_shotpaint.DeviceError",
+                         py::make_tuple(m.attr("Error"), py::handle(PyExc_OSError)).ptr(), nullptr);
   m.add_object("DeviceError", py::handle(device_error));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -207,9 +211,12 @@ void bind_haptics(py::module_& m) {
       .def_property_readonly("device_name", &HapticSession::device_name)
       .def_property_readonly("running", &HapticSession::running)
       .def("start", &HapticSession::start)
-      .def("move_to", [](HapticSession& s, double x, double y, double z, bool paint) {
-        s.move_to(Vec3(x, y, z), paint);
-      }, py::arg("x"), py::arg("y"), py::arg("z"), py::arg("paint"))
+      .def(
+          "move_to",
+          [](HapticSession& s, double x, double y, double z, bool paint) {
+            s.move_to(Vec3(x, y, z), paint);
+          },
+          py::arg("x"), py::arg("y"), py::arg("z"), py::arg("paint"))
       .def("paint_step", &HapticSession::paint_step)
       .def("state", &HapticSession::state)
       .def("stop", &HapticSession::stop);

@@ -21,11 +21,13 @@ MaterialTable materials_from(const py::list& entries) {
     }
     MaterialInfo info = table.at(static_cast<Material>(id));
     if (d.contains("name")) {
-      if (!py::isinstance<py::str>(d["name"])) throw InvalidInputError(where + ": \"name\" is not a string");
+      if (!py::isinstance<py::str>(d["name"]))
+        throw InvalidInputError(where + ": \"name\" is not a string");
       info.name = d["name"].cast<std::string>();
     }
     if (d.contains("color")) {
-      if (!py::isinstance<py::str>(d["color"])) throw InvalidInputError(where + ": \"color\" is not a string");
+      if (!py::isinstance<py::str>(d["color"]))
+        throw InvalidInputError(where + ": \"color\" is not a string");
       try {
         info.rgb = parse_hex_color(d["color"].cast<std::string>());
       } catch (const InvalidInputError& e) {

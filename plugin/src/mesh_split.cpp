@@ -6,9 +6,9 @@
 
 #include "arrays.h"
 #include "bindings.h"
+#include "material_lists.h"
 #include "shotpaint/export/formats/bodies_3mf.h"
 #include "shotpaint/export/formats/bodies_stl.h"
-#include "material_lists.h"
 #include "shotpaint/export/mesh_split/split_painted_mesh.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
@@ -48,14 +48,20 @@ void bind_mesh_split(py::module_& m) {
   py::class_<MeshSplitResult>(m, "MeshSplit")
       .def("bodies", &bodies_of)
       .def("report", [](const MeshSplitResult& r) { return to_dict(r.report); })
-      .def("write_3mf", [](const MeshSplitResult& r, const std::filesystem::path& path) {
-        py::gil_scoped_release unlocked;
-        write_bodies_3mf(path, r.bodies);
-      }, py::arg("path"))
-      .def("write_stl", [](const MeshSplitResult& r, const std::filesystem::path& folder) {
-        py::gil_scoped_release unlocked;
-        write_bodies_stl(folder, r.bodies);
-      }, py::arg("folder"));
+      .def(
+          "write_3mf",
+          [](const MeshSplitResult& r, const std::filesystem::path& path) {
+            py::gil_scoped_release unlocked;
+            write_bodies_3mf(path, r.bodies);
+          },
+          py::arg("path"))
+      .def(
+          "write_stl",
+          [](const MeshSplitResult& r, const std::filesystem::path& folder) {
+            py::gil_scoped_release unlocked;
+            write_bodies_stl(folder, r.bodies);
+          },
+          py::arg("folder"));
   m.def("split_mesh", &split, py::arg("painting"), py::arg("materials"), py::arg("mode"),
         py::arg("thickness"), py::arg("direction"));
 }

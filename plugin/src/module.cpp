@@ -14,8 +14,9 @@ PYBIND11_MODULE(_shotpaint, m) {
   m.attr("MATERIAL_COUNT") = shotpaint::kMaterialCount;
   m.attr("MATERIALS_IN_3MF") = shotpaint::kMaterialsIn3mf;
   m.attr("SPLIT_MODES") = pybind11::tuple(pybind11::cast(shotpaint::split_mode_names()));
-  m.def("default_materials", [] { return shotpaint::python::to_list(shotpaint::MaterialTable{}); },
-        "The kernel's materials before any are named: dicts id, name, color.");
+  m.def(
+      "default_materials", [] { return shotpaint::python::to_list(shotpaint::MaterialTable{}); },
+      "The kernel's materials before any are named: dicts id, name, color.");
   shotpaint::python::bind_errors(m);
   shotpaint::python::bind_meshes(m);
   shotpaint::python::bind_painting(m);

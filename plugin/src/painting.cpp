@@ -10,8 +10,8 @@
 #include "bindings.h"
 #include "shotpaint/geometry/boundary/corner_filter.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/io/mmu_segmentation.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
 
 namespace py = pybind11;
@@ -48,8 +48,8 @@ std::unique_ptr<PaintedMesh> painting_of(const PointArray& points, const IndexAr
 }
 
 // One stroke through `points` with one radius per point (or one for all).
-SampleResult paint_stroke(PaintedMesh& mesh, const PointArray& points,
-                          const PointArray& radii, int material) {
+SampleResult paint_stroke(PaintedMesh& mesh, const PointArray& points, const PointArray& radii,
+                          int material) {
   const std::vector<Vec3> at = points_from(points, "points");
   if (radii.ndim() > 1 || (radii.size() != 1 && std::size_t(radii.size()) != at.size())) {
     throw InvalidInputError("radius: give one radius or one per point (" +
@@ -146,7 +146,8 @@ py::dict filter_corners(PaintedMesh& mesh, double threshold_degrees) {
   {
     py::gil_scoped_release unlocked;
     mesh.settle();
-    changed = mesh.edit_as_step([&](SubdivisionForest& forest) { r = filter_sharp_corners(forest, o); });
+    changed =
+        mesh.edit_as_step([&](SubdivisionForest& forest) { r = filter_sharp_corners(forest, o); });
   }
   py::dict d;
   d["changed"] = changed;
@@ -161,35 +162,62 @@ py::dict filter_corners(PaintedMesh& mesh, double threshold_degrees) {
 void bind_painting(py::module_& m) {
   py::class_<PaintedMesh>(m, "PaintedMesh")
       .def(py::init(&painting_of), py::arg("points"), py::arg("triangles"))
-      .def_property_readonly("base_points", [](const PaintedMesh& p) { return to_array(p.base().positions); })
-      .def_property_readonly("base_triangles", [](const PaintedMesh& p) { return to_array(p.base().triangles); })
+      .def_property_readonly("base_points",
+                             [](const PaintedMesh& p) { return to_array(p.base().positions); })
+      .def_property_readonly("base_triangles",
+                             [](const PaintedMesh& p) { return to_array(p.base().triangles); })
       .def_property_readonly("diagonal", &PaintedMesh::diagonal)
-      .def_property_readonly("leaf_count", [](const PaintedMesh& p) { return p.forest().leaf_count(); })
-      .def_property_readonly("undo_count", [](const PaintedMesh& p) { return p.history().undo_count(); })
-      .def_property_readonly("redo_count", [](const PaintedMesh& p) { return p.history().redo_count(); })
-      .def_property_readonly("steps_made", [](const PaintedMesh& p) { return p.history().committed_count(); })
+      .def_property_readonly("leaf_count",
+                             [](const PaintedMesh& p) { return p.forest().leaf_count(); })
+      .def_property_readonly("undo_count",
+                             [](const PaintedMesh& p) { return p.history().undo_count(); })
+      .def_property_readonly("redo_count",
+                             [](const PaintedMesh& p) { return p.history().redo_count(); })
+      .def_property_readonly("steps_made",
+                             [](const PaintedMesh& p) { return p.history().committed_count(); })
       .def_property_readonly("stroke_open", &PaintedMesh::stroke_open)
       .def_property_readonly("memory_bytes", &PaintedMesh::memory_bytes)
-      .def("paint_stroke", [](PaintedMesh& p, const PointArray& points, const PointArray& radii,
-                              int material) { return result_dict(paint_stroke(p, points, radii, material)); },
-           py::arg("points"), py::arg("radii"), py::arg("material"))
+      .def(
+          "paint_stroke",
+          [](PaintedMesh& p, const PointArray& points, const PointArray& radii, int material) {
+            return result_dict(paint_stroke(p, points, radii, material));
+          },
+          py::arg("points"), py::arg("radii"), py::arg("material"))
       .def("begin_stroke", &PaintedMesh::begin_stroke)
-      .def("add_sample",
-           [](PaintedMesh& p, double x, double y, double z, double radius, int material) {
-             const StrokeSample s = sample_at(Vec3(x, y, z), radius, material);
+      .def(
+          "add_sample",
+          [](PaintedMesh& p, double x, double y, double z, double radius, int material) {
+            const StrokeSample s = sample_at(Vec3(x, y, z), radius, material);
+            py::gil_scoped_release unlocked;
+            return p.add_sample(s);
+          },
+          py::arg("x"), py::arg("y"), py::arg("z"), py::arg("radius"), py::arg("material"))
+      .def("end_stroke",
+           [](PaintedMesh& p) {
              py::gil_scoped_release unlocked;
-             return p.add_sample(s);
-           },
-           py::arg("x"), py::arg("y"), py::arg("z"), py::arg("radius"), py::arg("material"))
-      .def("end_stroke", [](PaintedMesh& p) { py::gil_scoped_release unlocked; return p.end_stroke(); })
-      .def("settle", [](PaintedMesh& p) { py::gil_scoped_release unlocked; return p.settle(); })
-      .def("undo", [](PaintedMesh& p) { py::gil_scoped_release unlocked; return p.undo(); })
-      .def("redo", [](PaintedMesh& p) { py::gil_scoped_release unlocked; return p.redo(); })
+             return p.end_stroke();
+           })
+      .def("settle",
+           [](PaintedMesh& p) {
+             py::gil_scoped_release unlocked;
+             return p.settle();
+           })
+      .def("undo",
+           [](PaintedMesh& p) {
+             py::gil_scoped_release unlocked;
+             return p.undo();
+           })
+      .def("redo",
+           [](PaintedMesh& p) {
+             py::gil_scoped_release unlocked;
+             return p.redo();
+           })
       .def("leaves", &leaves_of)
-      .def("material_areas", [](const PaintedMesh& p) {
-        const auto areas = p.material_areas();
-        return to_array(std::vector<double>(areas.begin(), areas.end()));
-      })
+      .def("material_areas",
+           [](const PaintedMesh& p) {
+             const auto areas = p.material_areas();
+             return to_array(std::vector<double>(areas.begin(), areas.end()));
+           })
       .def("track_changes", &PaintedMesh::track_changes, py::arg("on"))
       .def("take_changed_roots", [](PaintedMesh& p) { return to_array(p.take_changed_roots()); })
       .def("leaf_triangles", &leaf_triangles, py::arg("roots"))

@@ -8,10 +8,10 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "shotpaint/geometry/boundary/boundary_trim.h"
+#include "shotpaint/geometry/boundary/trim_resolution.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
-#include "shotpaint/geometry/boundary/trim_resolution.h"
 
 namespace py = pybind11;
 
@@ -60,8 +60,8 @@ py::dict trim(PaintedMesh& mesh, const PointArray& from, const PointArray& to,
   d["trimmed"] = result.trimmed;
   d["extended"] = result.extended;
   d["leaves_added"] = result.leaves_added;
-  d["net_leaves"] = static_cast<long long>(mesh.forest().leaf_count()) -
-                    static_cast<long long>(leaves_before);
+  d["net_leaves"] =
+      static_cast<long long>(mesh.forest().leaf_count()) - static_cast<long long>(leaves_before);
   d["other"] = int(result.other);
   d["stretch_length"] = result.stretch_length;
   d["edge_length"] = options.max_edge_length;

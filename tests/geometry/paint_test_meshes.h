@@ -83,8 +83,8 @@ inline TriangleMesh box(const Vec3& lo, const Vec3& hi) {
 // Closed unit-radius sphere: an octahedron refined `levels` times, projected.
 inline TriangleMesh sphere(int levels) {
   TriangleMesh m;
-  m.positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                 Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  m.positions = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                 Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
   m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
                  {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int l = 0; l < levels; ++l) {
@@ -138,7 +138,10 @@ inline EdgeCensus census(const TriangleMesh& m) {
   for (const Tri& t : m.triangles) {
     for (int j = 0; j < 3; ++j) {
       const std::uint32_t a = t[j], b = t[(j + 1) % 3];
-      if (a < b) ++uses[{a, b}].first; else ++uses[{b, a}].second;
+      if (a < b)
+        ++uses[{a, b}].first;
+      else
+        ++uses[{b, a}].second;
     }
   }
   EdgeCensus c;

@@ -31,15 +31,16 @@ TEST(PrimitiveDistance, ClosestPointOnTriangleMatchesSampling) {
     EXPECT_LE(d, sampled + 1e-12);
     EXPECT_GT(d, sampled - 0.05);  // sampling resolution
     EXPECT_NEAR(q.barycentric.sum(), 1.0, 1e-12);
-    EXPECT_LT((q.barycentric[0] * a + q.barycentric[1] * b + q.barycentric[2] * c - q.point).norm(), 1e-12);
+    EXPECT_LT((q.barycentric[0] * a + q.barycentric[1] * b + q.barycentric[2] * c - q.point).norm(),
+              1e-12);
   }
 }
 
 TEST(PrimitiveDistance, SegmentThroughTriangleHasZeroDistance) {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
   EXPECT_EQ(segment_triangle_distance_squared(Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), a, b, c), 0.0);
-  EXPECT_NEAR(segment_triangle_distance_squared(Vec3(2, 2, -1), Vec3(2, 2, 1), a, b, c),
-              4.5, 1e-12);  // nearest: (0.5, 0.5, 0) on the hypotenuse
+  EXPECT_NEAR(segment_triangle_distance_squared(Vec3(2, 2, -1), Vec3(2, 2, 1), a, b, c), 4.5,
+              1e-12);  // nearest: (0.5, 0.5, 0) on the hypotenuse
 }
 
 TEST(PrimitiveDistance, SegmentTriangleMatchesSampling) {
@@ -51,7 +52,8 @@ TEST(PrimitiveDistance, SegmentTriangleMatchesSampling) {
     double sampled = 1e300;
     for (int i = 0; i <= 100; ++i) {
       const Vec3 p = s0 + (s1 - s0) * (i / 100.0);
-      sampled = std::min(sampled, std::sqrt(closest_point_on_triangle(p, a, b, c).distance_squared));
+      sampled =
+          std::min(sampled, std::sqrt(closest_point_on_triangle(p, a, b, c).distance_squared));
     }
     const double d = std::sqrt(segment_triangle_distance_squared(s0, s1, a, b, c));
     EXPECT_LE(d, sampled + 1e-9);

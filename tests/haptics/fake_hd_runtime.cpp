@@ -83,7 +83,8 @@ void run_callbacks(Device& d) {
   }
   // Insertion sort: stable, and no heap (std::stable_sort's buffer would be).
   for (std::size_t i = 1; i < due.size(); ++i) {
-    for (std::size_t j = i; j > 0 && due[j].priority > due[j - 1].priority; --j) std::swap(due[j], due[j - 1]);
+    for (std::size_t j = i; j > 0 && due[j].priority > due[j - 1].priority; --j)
+      std::swap(due[j], due[j - 1]);
   }
   for (const Device::Slot& s : due) {
     if (s.callback == nullptr) continue;
@@ -150,21 +151,30 @@ HDErrorInfo hdGetError() {
 
 const char* hdGetErrorString(HDerror code) {
   switch (code) {
-    case HD_SUCCESS: return "fake HD: no error";
-    case HD_INVALID_ENUM: return "fake HD: invalid parameter";
-    case HD_INVALID_OPERATION: return "fake HD: invalid operation";
-    case HD_DEVICE_ALREADY_INITIATED: return "fake HD: device already initiated";
-    case HD_TIMER_ERROR: return "fake HD: the servo timer could not be started";
-    case HD_ILLEGAL_BEGIN: return "fake HD: frame begun twice";
-    default: return "fake HD: device fault";
+    case HD_SUCCESS:
+      return "fake HD: no error";
+    case HD_INVALID_ENUM:
+      return "fake HD: invalid parameter";
+    case HD_INVALID_OPERATION:
+      return "fake HD: invalid operation";
+    case HD_DEVICE_ALREADY_INITIATED:
+      return "fake HD: device already initiated";
+    case HD_TIMER_ERROR:
+      return "fake HD: the servo timer could not be started";
+    case HD_ILLEGAL_BEGIN:
+      return "fake HD: frame begun twice";
+    default:
+      return "fake HD: device fault";
   }
 }
 
 void hdEnable(HDenum cap) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (cap == HD_FORCE_OUTPUT) d.force_output = true;
-  else if (cap != HD_MAX_FORCE_CLAMPING) d.push_error(HD_INVALID_ENUM, 0);
+  if (cap == HD_FORCE_OUTPUT)
+    d.force_output = true;
+  else if (cap != HD_MAX_FORCE_CLAMPING)
+    d.push_error(HD_INVALID_ENUM, 0);
 }
 
 void hdStartScheduler() {
@@ -180,7 +190,8 @@ void hdStartScheduler() {
 
 void hdStopScheduler() { device().stop(); }
 
-HDSchedulerHandle hdScheduleAsynchronous(HDSchedulerCallback callback, void* data, HDushort priority) {
+HDSchedulerHandle hdScheduleAsynchronous(HDSchedulerCallback callback, void* data,
+                                         HDushort priority) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   for (Device::Slot& s : d.slots) {
@@ -223,23 +234,41 @@ void hdGetDoublev(HDenum name, double* out) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
   switch (name) {
-    case HD_CURRENT_POSITION: std::copy(d.position_mm.begin(), d.position_mm.end(), out); break;
-    case HD_CURRENT_VELOCITY: std::copy(d.velocity_mm_s.begin(), d.velocity_mm_s.end(), out); break;
-    case HD_CURRENT_FORCE: std::copy(d.pending_force.begin(), d.pending_force.end(), out); break;
-    case HD_NOMINAL_MAX_FORCE: *out = d.max_force_n; break;
-    case HD_NOMINAL_MAX_STIFFNESS: *out = d.max_stiffness_n_per_mm; break;
-    case HD_NOMINAL_MAX_DAMPING: *out = d.max_damping_ns_per_mm; break;
-    case HD_USABLE_WORKSPACE_DIMENSIONS: std::copy(d.usable_mm.begin(), d.usable_mm.end(), out); break;
-    default: d.push_error(HD_INVALID_ENUM, 0);
+    case HD_CURRENT_POSITION:
+      std::copy(d.position_mm.begin(), d.position_mm.end(), out);
+      break;
+    case HD_CURRENT_VELOCITY:
+      std::copy(d.velocity_mm_s.begin(), d.velocity_mm_s.end(), out);
+      break;
+    case HD_CURRENT_FORCE:
+      std::copy(d.pending_force.begin(), d.pending_force.end(), out);
+      break;
+    case HD_NOMINAL_MAX_FORCE:
+      *out = d.max_force_n;
+      break;
+    case HD_NOMINAL_MAX_STIFFNESS:
+      *out = d.max_stiffness_n_per_mm;
+      break;
+    case HD_NOMINAL_MAX_DAMPING:
+      *out = d.max_damping_ns_per_mm;
+      break;
+    case HD_USABLE_WORKSPACE_DIMENSIONS:
+      std::copy(d.usable_mm.begin(), d.usable_mm.end(), out);
+      break;
+    default:
+      d.push_error(HD_INVALID_ENUM, 0);
   }
 }
 
 void hdGetIntegerv(HDenum name, int* out) {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  if (name == HD_CURRENT_BUTTONS) *out = d.buttons;
-  else if (name == HD_CALIBRATION_STYLE) *out = d.calibration_style;
-  else d.push_error(HD_INVALID_ENUM, 0);
+  if (name == HD_CURRENT_BUTTONS)
+    *out = d.buttons;
+  else if (name == HD_CALIBRATION_STYLE)
+    *out = d.calibration_style;
+  else
+    d.push_error(HD_INVALID_ENUM, 0);
 }
 
 void hdSetDoublev(HDenum name, const double* in) {
@@ -337,8 +366,8 @@ int fake_hd_scheduler_running() { return device().running.load() ? 1 : 0; }
 int fake_hd_scheduled_callbacks() {
   Device& d = device();
   std::lock_guard lock(d.mutex);
-  return static_cast<int>(std::count_if(d.slots.begin(), d.slots.end(),
-                                        [](const Device::Slot& s) { return s.callback != nullptr; }));
+  return static_cast<int>(std::count_if(
+      d.slots.begin(), d.slots.end(), [](const Device::Slot& s) { return s.callback != nullptr; }));
 }
 
 // Writes the name hdInitDevice was last given ("<default>" for NULL).

@@ -8,8 +8,8 @@
 #include <utility>
 
 #include "geometry/paint_test_meshes.h"
-#include "haptics/lcg.h"
 #include "geometry/test_meshes.h"
+#include "haptics/lcg.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
 

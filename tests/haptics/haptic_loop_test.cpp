@@ -39,7 +39,8 @@ class RecordingDevice : public HapticDevice {
 // Returns a fixed force; optionally stalls once.
 class FixedModel : public TickModel {
  public:
-  explicit FixedModel(Vec3 force, std::uint64_t stall_at = UINT64_MAX) : force_(force), stall_at_(stall_at) {}
+  explicit FixedModel(Vec3 force, std::uint64_t stall_at = UINT64_MAX)
+      : force_(force), stall_at_(stall_at) {}
   Vec3 tick(const DeviceState& state, double, ContactEvent& event) override {
     if (event.tick == stall_at_) std::this_thread::sleep_for(std::chrono::milliseconds(120));
     event.contact = true;
@@ -69,7 +70,7 @@ TEST(HapticLoop, RunsItsTicksAndEndsWithNoForce) {
   EXPECT_EQ(r.ticks, 200u);
   EXPECT_EQ(r.stop_reason, "duration reached");
   EXPECT_FALSE(r.faulted);
-  ASSERT_EQ(device.forces_.size(), 201u);  // every tick, then the final zero
+  ASSERT_EQ(device.forces_.size(), 201u);           // every tick, then the final zero
   EXPECT_EQ(device.forces_.front(), Vec3::Zero());  // nothing computed yet
   EXPECT_EQ(device.forces_[100], Vec3(1.0, 2.0, 0.0));
   EXPECT_EQ(device.forces_.back(), Vec3::Zero());
@@ -85,7 +86,8 @@ TEST(HapticLoop, RunsItsTicksAndEndsWithNoForce) {
 
 TEST(HapticLoop, ForcesAreClampedAndNeverNaN) {
   const double nan = std::nan("");
-  for (const Vec3& asked : {Vec3(30.0, 40.0, 0.0), Vec3(nan, 0.0, 0.0), Vec3(1e300, 1e300, 1e300)}) {
+  for (const Vec3& asked :
+       {Vec3(30.0, 40.0, 0.0), Vec3(nan, 0.0, 0.0), Vec3(1e300, 1e300, 1e300)}) {
     RecordingDevice device;
     FixedModel model(asked);
     HapticLoop loop(device, model, short_run(0.02));

@@ -47,7 +47,8 @@ struct FakeHd {
     static FakeHd fake = [] {
       FakeHd f;
       f.handle = ::dlopen(SHOTPAINT_FAKE_HD, RTLD_NOW | RTLD_LOCAL);
-      if (f.handle == nullptr) throw std::runtime_error(std::string("cannot load ") + SHOTPAINT_FAKE_HD);
+      if (f.handle == nullptr)
+        throw std::runtime_error(std::string("cannot load ") + SHOTPAINT_FAKE_HD);
       f.bind(f.reset, "fake_hd_reset");
       f.bind(f.set_state, "fake_hd_set_state");
       f.bind(f.set_nominal, "fake_hd_set_nominal");
@@ -78,7 +79,8 @@ struct FakeHd {
   void wait_frames(unsigned long n) const {
     const unsigned long target = frames() + n;
     const auto give_up = std::chrono::steady_clock::now() + 2s;
-    while (frames() < target && std::chrono::steady_clock::now() < give_up) std::this_thread::sleep_for(1ms);
+    while (frames() < target && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(1ms);
   }
 };
 
@@ -134,9 +136,9 @@ TEST_F(OpenHapticsDeviceTest, CapabilitiesComeFromTheRuntimeInSiUnits) {
   EXPECT_NE(caps.name.find("Touch"), std::string::npos) << caps.name;
   EXPECT_TRUE(caps.force_output);
   EXPECT_DOUBLE_EQ(caps.max_force_n, 2.5);
-  EXPECT_DOUBLE_EQ(caps.max_stiffness_n_per_m, 800.0);   // 0.8 N/mm
-  EXPECT_DOUBLE_EQ(caps.max_damping_ns_per_m, 5.0);      // 0.005 N s/mm
-  EXPECT_DOUBLE_EQ(caps.workspace_radius_m, 0.040);      // half the 80 mm side
+  EXPECT_DOUBLE_EQ(caps.max_stiffness_n_per_m, 800.0);  // 0.8 N/mm
+  EXPECT_DOUBLE_EQ(caps.max_damping_ns_per_m, 5.0);     // 0.005 N s/mm
+  EXPECT_DOUBLE_EQ(caps.workspace_radius_m, 0.040);     // half the 80 mm side
   EXPECT_EQ(caps.buttons, 2);
   EXPECT_EQ(fake.initialized(), 1);
   EXPECT_EQ(fake.scheduler_running(), 1);

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "geometry/paint_test_meshes.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/io/stroke_file.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/haptics/session_file.h"
 
 namespace shotpaint::haptics {

@@ -15,8 +15,8 @@
 #include "haptics/lcg.h"
 #include "haptics/proxy_test_support.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 // Allocation counting for the tick-safety test: every global operator new in
 // this test binary goes through here; the count is per thread so other

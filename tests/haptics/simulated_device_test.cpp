@@ -45,8 +45,8 @@ TEST(SimulatedDevice, AStiffWallIsStableAtOneKilohertz) {
 }
 
 TEST(SimulatedDevice, TheSamePathGivesTheSameMotion) {
-  const std::vector<Waypoint> path = {{0.0, Vec3::Zero(), 0}, {0.2, Vec3(0.0, 0.02, 0.0), 1},
-                                      {0.4, Vec3(0.01, 0.02, -0.01), 0}};
+  const std::vector<Waypoint> path = {
+      {0.0, Vec3::Zero(), 0}, {0.2, Vec3(0.0, 0.02, 0.0), 1}, {0.4, Vec3(0.01, 0.02, -0.01), 0}};
   SimulatedDevice a(path), b(path);
   for (int k = 0; k < 500; ++k) {
     const Vec3 f(0.0, 0.0, 0.1 * std::sin(0.01 * k));
@@ -67,7 +67,8 @@ TEST(SimulatedDevice, TheMouseTakesOverThePath) {
 
 TEST(SimulatedDevice, BadPathsAndOptionsAreRefused) {
   EXPECT_THROW(SimulatedDevice({}), InvalidInputError);
-  EXPECT_THROW(SimulatedDevice({{1.0, Vec3::Zero(), 0}, {0.5, Vec3::Zero(), 0}}), InvalidInputError);
+  EXPECT_THROW(SimulatedDevice({{1.0, Vec3::Zero(), 0}, {0.5, Vec3::Zero(), 0}}),
+               InvalidInputError);
   EXPECT_THROW(SimulatedDevice({{0.0, Vec3(std::nan(""), 0, 0), 0}}), InvalidInputError);
   SimulatedOptions o;
   o.hand.mass_kg = 0.0;

@@ -41,8 +41,8 @@ void check(const ToothbrushOptions& o) {
 
 // A stroke along the handle's length at the grip, its samples put on the
 // tessellation from straight above (side > 0) or below.
-Stroke grip_stroke(const PaintedMesh& mesh, long id, double side, double half_length,
-                   double radius, Material material) {
+Stroke grip_stroke(const PaintedMesh& mesh, long id, double side, double half_length, double radius,
+                   Material material) {
   const double x0 = toothbrush_grip_x();
   Stroke stroke{id, {}};
   const int samples = 2 * static_cast<int>(std::ceil(half_length)) + 1;

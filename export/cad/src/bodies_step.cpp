@@ -25,8 +25,8 @@
 
 #include "occt_console.h"
 #include "occt_part.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {

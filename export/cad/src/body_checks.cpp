@@ -1,13 +1,5 @@
 #include "shotpaint/export/cad/body_checks.h"
 
-#include <algorithm>
-#include <cmath>
-#include <string>
-#include <vector>
-
-#include <Bnd_Box.hxx>
-#include <BRep_Builder.hxx>
-#include <BRep_Tool.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepBndLib.hxx>
@@ -21,24 +13,31 @@
 #include <BRepGProp_VinertGK.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
 #include <Geom2d_Curve.hxx>
+#include <GeomConvert.hxx>
+#include <GeomLProp_SLProps.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
 #include <Geom_Surface.hxx>
 #include <Geom_SurfaceOfLinearExtrusion.hxx>
-#include <GeomConvert.hxx>
-#include <GeomLProp_SLProps.hxx>
-#include <gp_Lin.hxx>
-#include <GProp_GProps.hxx>
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
-#include <TopoDS.hxx>
-#include <TopoDS_Edge.hxx>
 #include <TopTools_DataMapOfShapeReal.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+#include <algorithm>
+#include <cmath>
+#include <gp_Lin.hxx>
+#include <string>
+#include <vector>
 
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -73,7 +72,8 @@ TopoDS_Face with_spline_surface(const TopoDS_Face& face) {
   BRepTools::UVBounds(face, u0, u1, v0, v1);
   Handle(Geom_BSplineSurface) spline;
   try {
-    spline = GeomConvert::SurfaceToBSplineSurface(new Geom_RectangularTrimmedSurface(sweep, u0, u1, v0, v1));
+    spline = GeomConvert::SurfaceToBSplineSurface(
+        new Geom_RectangularTrimmedSurface(sweep, u0, u1, v0, v1));
   } catch (const Standard_Failure&) {
     return face;
   }
@@ -94,8 +94,8 @@ TopoDS_Face with_spline_surface(const TopoDS_Face& face) {
           BRep_Tool::CurveOnSurface(TopoDS::Edge(edge.Reversed()), forward, first, last);
       builder.UpdateEdge(edge, side, other, spline, location, tolerance);
     } else {
-      builder.UpdateEdge(edge, BRep_Tool::CurveOnSurface(edge, forward, first, last), spline, location,
-                         tolerance);
+      builder.UpdateEdge(edge, BRep_Tool::CurveOnSurface(edge, forward, first, last), spline,
+                         location, tolerance);
     }
     builder.Range(edge, spline, location, first, last);
   }
@@ -193,9 +193,7 @@ double volume_of(const TopoDS_Shape& shape) {
   return props.Mass();
 }
 
-double accurate_volume(const TopoDS_Shape& shape) {
-  return volume_about(shape, middle_of(shape));
-}
+double accurate_volume(const TopoDS_Shape& shape) { return volume_about(shape, middle_of(shape)); }
 
 ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<TopoDS_Shape>& patch,
                                 double thickness) {
@@ -212,17 +210,20 @@ ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<Topo
     if (!tri->HasUVNodes()) continue;
     // Each triangle split m x m ways, so that a face meshed with only a few
     // triangles (a flat face: two) still gets kLeastRaysPerFace rays.
-    const int m = std::max(1, int(std::ceil(std::sqrt(double(kLeastRaysPerFace) / tri->NbTriangles()))));
+    const int m =
+        std::max(1, int(std::ceil(std::sqrt(double(kLeastRaysPerFace) / tri->NbTriangles()))));
     std::vector<gp_XY> at;
     for (int t = 1; t <= tri->NbTriangles(); ++t) {
       int n[3];
       tri->Triangle(t).Get(n[0], n[1], n[2]);
-      const gp_XY u0 = tri->UVNode(n[0]).XY(), u1 = tri->UVNode(n[1]).XY(), u2 = tri->UVNode(n[2]).XY();
+      const gp_XY u0 = tri->UVNode(n[0]).XY(), u1 = tri->UVNode(n[1]).XY(),
+                  u2 = tri->UVNode(n[2]).XY();
       for (int i = 0; i < m; ++i) {
         for (int j = 0; i + j < m; ++j) {  // centres of the sub-triangles, both ways up
           at.push_back(u0 + (u1 - u0) * ((i + 1.0 / 3.0) / m) + (u2 - u0) * ((j + 1.0 / 3.0) / m));
           if (i + j + 1 < m) {
-            at.push_back(u0 + (u1 - u0) * ((i + 2.0 / 3.0) / m) + (u2 - u0) * ((j + 2.0 / 3.0) / m));
+            at.push_back(u0 + (u1 - u0) * ((i + 2.0 / 3.0) / m) +
+                         (u2 - u0) * ((j + 2.0 / 3.0) / m));
           }
         }
       }

@@ -2,10 +2,6 @@
 // CAD system wrote survive; BRep files carry geometry only.
 #include "shotpaint/export/cad/brep_part.h"
 
-#include <cctype>
-#include <fstream>
-#include <string>
-
 #include <BRepBndLib.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
@@ -32,6 +28,9 @@
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
+#include <cctype>
+#include <fstream>
+#include <string>
 
 #include "occt_console.h"
 #include "occt_part.h"
@@ -82,7 +81,9 @@ BrepPart::BrepPart(BrepPart&&) noexcept = default;
 BrepPart& BrepPart::operator=(BrepPart&&) noexcept = default;
 BrepPart::~BrepPart() = default;
 
-std::size_t BrepPart::solid_count() const { return static_cast<std::size_t>(impl_->solids.Extent()); }
+std::size_t BrepPart::solid_count() const {
+  return static_cast<std::size_t>(impl_->solids.Extent());
+}
 std::size_t BrepPart::face_count() const { return static_cast<std::size_t>(impl_->faces.Extent()); }
 const std::vector<BrepBodyInfo>& BrepPart::bodies() const { return impl_->bodies; }
 
@@ -191,7 +192,8 @@ BrepPart read_with_xcaf(const std::filesystem::path& file, const char* format) {
     builder.Add(all, s);
     ++count;
   }
-  if (count == 0) throw ParseError(file.string(), "file", std::string("the ") + format + " file holds no shape");
+  if (count == 0)
+    throw ParseError(file.string(), "file", std::string("the ") + format + " file holds no shape");
 
   auto impl = std::make_unique<BrepPart::Impl>();
   impl->shape = count == 1 ? TopoDS_Iterator(all).Value() : TopoDS_Shape(all);
@@ -237,8 +239,8 @@ BrepPart read_brep_part(const std::filesystem::path& file) {
     if (ext == ".iges" || ext == ".igs") return read_with_xcaf<IGESCAFControl_Reader>(file, "IGES");
     return read_brep_file(file);
   } catch (const Standard_Failure& e) {
-    throw ParseError(file.string(), "file", std::string("the translator failed: ") +
-                                                e.GetMessageString());
+    throw ParseError(file.string(), "file",
+                     std::string("the translator failed: ") + e.GetMessageString());
   }
 }
 

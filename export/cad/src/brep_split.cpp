@@ -6,12 +6,6 @@
 // tube that splits the part.
 #include "shotpaint/export/cad/brep_split.h"
 
-#include <algorithm>
-#include <cstdio>
-#include <cmath>
-#include <map>
-#include <string>
-
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
@@ -27,8 +21,6 @@
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <TopoDS_Compound.hxx>
-#include <TopoDS_Iterator.hxx>
 #include <GeomAPI_Interpolate.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
@@ -36,14 +28,21 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <TopoDS_Face.hxx>
+#include <TopoDS_Iterator.hxx>
 #include <TopoDS_Wire.hxx>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
 
+#include "occt_part.h"
 #include "shotpaint/export/cad/body_checks.h"
 #include "shotpaint/export/cad/curve_edges.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
-#include "occt_part.h"
 
 namespace shotpaint {
 namespace {
@@ -53,7 +52,8 @@ void step(const SplitOptions& o, const std::string& name) { report_step(o, name)
 void check_inputs(const BrepPart& part, const LeafMesh& painted, const SplitOptions& o) {
   require_valid_solids(part, "split: the part");
   check_split_options(o, part.bounds(), "split");
-  if (painted.mesh.triangles.empty()) throw InvalidInputError("split: the painting has no triangles");
+  if (painted.mesh.triangles.empty())
+    throw InvalidInputError("split: the painting has no triangles");
   const std::array<double, kMaterialCount> area = leaf_material_areas(painted);
   double total = 0.0;
   for (double a : area) total += a;
@@ -78,9 +78,11 @@ Material material_of_face(const TopoDS_Face& face, const LeafMesh& painted, cons
   for (int t = 1; t <= tri->NbTriangles(); ++t) {
     int n[3];
     tri->Triangle(t).Get(n[0], n[1], n[2]);
-    const gp_Pnt a = tri->Node(n[0]).Transformed(to_world), b = tri->Node(n[1]).Transformed(to_world),
+    const gp_Pnt a = tri->Node(n[0]).Transformed(to_world),
+                 b = tri->Node(n[1]).Transformed(to_world),
                  c = tri->Node(n[2]).Transformed(to_world);
-    const Vec3 centre((a.X() + b.X() + c.X()) / 3, (a.Y() + b.Y() + c.Y()) / 3, (a.Z() + b.Z() + c.Z()) / 3);
+    const Vec3 centre((a.X() + b.X() + c.X()) / 3, (a.Y() + b.Y() + c.Y()) / 3,
+                      (a.Z() + b.Z() + c.Z()) / 3);
     const SurfaceHit hit = bvh.closest_point(centre);
     if (!hit.found() || hit.distance > near) continue;  // not on the part's surface
     const double area = 0.5 * gp_Vec(a, b).Crossed(gp_Vec(a, c)).Magnitude();
@@ -114,8 +116,8 @@ struct Pieces {
 };
 
 // Appends a material's solids as bodies named "<base>" or "<base> k".
-void add_bodies(Pieces& out, const std::vector<TopoDS_Shape>& solids, const MaterialTable& materials,
-                Material m, const std::string& base) {
+void add_bodies(Pieces& out, const std::vector<TopoDS_Shape>& solids,
+                const MaterialTable& materials, Material m, const std::string& base) {
   for (std::size_t k = 0; k < solids.size(); ++k) {
     out.solids.push_back(solids[k]);
     out.info.push_back(info_for(materials, m, numbered(base, k, solids.size())));
@@ -145,8 +147,9 @@ struct FusedPiece {
   TopoDS_Shape solid;
   std::vector<std::size_t> tools;
 };
-std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part, const std::vector<TopoDS_Shape>& tools,
-                                    double fuzzy, const std::string& what) {
+std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
+                                    const std::vector<TopoDS_Shape>& tools, double fuzzy,
+                                    const std::string& what) {
   BRepAlgoAPI_BuilderAlgo fuse;
   TopTools_ListOfShape arguments;
   arguments.Append(part);
@@ -288,7 +291,8 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
       for (const FusedPiece& piece : fuse_pieces(against, tools, 0.0, "cuts out the skins")) {
         if (piece.tools.size() > 1) {
           throw TopologyError("split: the " + materials.at(order[piece.tools[0]]).name + " and " +
-                              materials.at(order[piece.tools[1]]).name + " skins overlap "
+                              materials.at(order[piece.tools[1]]).name +
+                              " skins overlap "
                               "(thinner skins, or regions further apart, would keep them apart)");
         }
         (piece.tools.empty() ? substrate : skins[piece.tools[0]]).push_back(piece.solid);
@@ -373,10 +377,12 @@ TopoDS_Shape sweep_cutter(const std::vector<Vec3>& points, const Vec3& d, double
   GeomAPI_Interpolate interpolate(array, /*periodic=*/true, 1e-9 * diagonal);
   interpolate.Perform();
   if (!interpolate.IsDone()) throw TopologyError("split: " + name + " cannot be interpolated");
-  const TopoDS_Wire wire = BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(interpolate.Curve())).Wire();
+  const TopoDS_Wire wire =
+      BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(interpolate.Curve())).Wire();
   BRepBuilderAPI_MakeFace face(wire, /*OnlyPlane=*/true);
   if (!face.IsDone()) {
-    throw TopologyError("split: " + name + ", seen along the sweep, does not bound a flat region "
+    throw TopologyError("split: " + name +
+                        ", seen along the sweep, does not bound a flat region "
                         "(it crosses itself)");
   }
   const gp_Vec sweep(2.0 * diagonal * d.x(), 2.0 * diagonal * d.y(), 2.0 * diagonal * d.z());
@@ -400,7 +406,8 @@ void require_cut_across(const TriangleBvh& surface, const std::vector<Vec3>& poi
     if (!hit.found()) continue;
     const TriangleMesh& m = surface.mesh();
     const Tri& t = m.triangles[hit.triangle];
-    const Vec3 n = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    const Vec3 n =
+        (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
     if (n.norm() > 0.0) cosines.push_back(std::abs(n.normalized().dot(d)));
   }
   if (cosines.empty()) return;
@@ -495,8 +502,8 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
                         ? skin_split(part, mesh, painted, curves, materials, options)
                         : cut_split(part, mesh, painted, curves, materials, options);
     step(options, "checking the bodies");
-    BrepSplitResult result{make_bodies(pieces.solids, std::move(pieces.info)), {},
-                           std::move(pieces.thickness)};
+    BrepSplitResult result{
+        make_bodies(pieces.solids, std::move(pieces.info)), {}, std::move(pieces.thickness)};
     result.report = check_bodies(result.bodies, part.impl().shape);
     for (const BodyReport& b : result.report.bodies) {
       if (!b.valid || !b.closed) {

@@ -4,14 +4,10 @@
 // closes periodic faces across their seams, without any search along edges.
 #include "shotpaint/export/cad/brep_tessellation.h"
 
-#include <cmath>
-#include <string>
-#include <unordered_map>
-
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
-#include <GeomLProp_SLProps.hxx>
 #include <BRep_Tool.hxx>
+#include <GeomLProp_SLProps.hxx>
 #include <Geom_Surface.hxx>
 #include <Poly_Triangulation.hxx>
 #include <ShapeAnalysis_Surface.hxx>
@@ -19,6 +15,9 @@
 #include <TopLoc_Location.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
+#include <cmath>
+#include <string>
+#include <unordered_map>
 
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -90,7 +89,8 @@ int first_folded_face(const BrepPart::Impl& p) {
       const gp_Pnt b = tri->Node(n[1]).Transformed(to_world);
       const gp_Pnt c = tri->Node(n[2]).Transformed(to_world);
       const gp_Vec normal = gp_Vec(a, b).Crossed(gp_Vec(a, c));
-      const gp_XY uv = (tri->UVNode(n[0]).XY() + tri->UVNode(n[1]).XY() + tri->UVNode(n[2]).XY()) / 3.0;
+      const gp_XY uv =
+          (tri->UVNode(n[0]).XY() + tri->UVNode(n[1]).XY() + tri->UVNode(n[2]).XY()) / 3.0;
       GeomLProp_SLProps props(surface, uv.X(), uv.Y(), 1, 1e-9);
       if (!props.IsNormalDefined()) continue;  // at a pole: nothing to compare
       // The triangles wind like the surface's (u, v): the face's orientation
@@ -128,9 +128,11 @@ TessellatedPart tessellate(const BrepPart& part, const TessellationOptions& opti
       BRepTools::Clean(p.shape);
       BRepMesh_IncrementalMesh mesher(p.shape, deflection, false, options.angular_deflection,
                                       false);
-      if (!mesher.IsDone()) throw TopologyError("the part could not be tessellated (BRepMesh failed)");
+      if (!mesher.IsDone())
+        throw TopologyError("the part could not be tessellated (BRepMesh failed)");
     } catch (const Standard_Failure& e) {
-      throw TopologyError(std::string("the part could not be tessellated: ") + e.GetMessageString());
+      throw TopologyError(std::string("the part could not be tessellated: ") +
+                          e.GetMessageString());
     }
     folded_face = first_folded_face(p);
     if (folded_face < 0) break;
@@ -161,7 +163,8 @@ TessellatedPart tessellate(const BrepPart& part, const TessellationOptions& opti
       int n[3];
       tri->Triangle(t).Get(n[0], n[1], n[2]);
       if (reversed) std::swap(n[1], n[2]);
-      const Tri v{node_vertex[static_cast<std::size_t>(n[0])], node_vertex[static_cast<std::size_t>(n[1])],
+      const Tri v{node_vertex[static_cast<std::size_t>(n[0])],
+                  node_vertex[static_cast<std::size_t>(n[1])],
                   node_vertex[static_cast<std::size_t>(n[2])]};
       if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0]) continue;  // collapsed at a pole
       std::array<Vec2, 3> uv;
@@ -194,9 +197,8 @@ FacePoint to_face_point(const BrepPart& part, const TessellatedPart& mesh, std::
   const TopoDS_Face& face = TopoDS::Face(part.impl().faces(static_cast<int>(out.face) + 1));
   const Handle(Geom_Surface) surface = BRep_Tool::Surface(face);
   ShapeAnalysis_Surface analysis(surface);
-  const gp_Pnt2d refined = analysis.NextValueOfUV(gp_Pnt2d(guess.x(), guess.y()),
-                                                  gp_Pnt(x.x(), x.y(), x.z()),
-                                                  1e-9 * part.bounds().diagonal());
+  const gp_Pnt2d refined = analysis.NextValueOfUV(
+      gp_Pnt2d(guess.x(), guess.y()), gp_Pnt(x.x(), x.y(), x.z()), 1e-9 * part.bounds().diagonal());
   out.uv = Vec2(refined.X(), refined.Y());
   const gp_Pnt q = surface->Value(refined.X(), refined.Y());
   out.point = Vec3(q.X(), q.Y(), q.Z());

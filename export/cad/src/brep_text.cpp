@@ -1,11 +1,10 @@
 #include "shotpaint/export/cad/brep_text.h"
 
-#include <sstream>
-
 #include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <Standard_Failure.hxx>
 #include <TopoDS_Shape.hxx>
+#include <sstream>
 
 #include "occt_console.h"
 #include "occt_part.h"

@@ -6,15 +6,8 @@
 // the surface everywhere, not only at the points.
 #include "shotpaint/export/cad/curve_edges.h"
 
-#include <cmath>
-#include <optional>
-#include <utility>
-#include <string>
-
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepClass_FaceClassifier.hxx>
-#include <ShapeBuild_ReShape.hxx>
-#include <ShapeUpgrade_ShapeDivideClosed.hxx>
 #include <BRepLib.hxx>
 #include <BRep_Tool.hxx>
 #include <Geom2dAPI_Interpolate.hxx>
@@ -22,6 +15,8 @@
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
+#include <ShapeBuild_ReShape.hxx>
+#include <ShapeUpgrade_ShapeDivideClosed.hxx>
 #include <Standard_Failure.hxx>
 #include <TColgp_HArray1OfPnt2d.hxx>
 #include <TopExp.hxx>
@@ -29,6 +24,10 @@
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -66,8 +65,8 @@ struct Crossing {
 // accepts, with its (u, v) on both sides as `sides` gives them from the edge
 // and its parameter; nothing when no edge is taken.
 template <class Take, class Sides>
-std::optional<Crossing> nearest_on_edges(const TopoDS_Face& face, const Mapped& x,
-                                         const Mapped& y, Take take, Sides sides) {
+std::optional<Crossing> nearest_on_edges(const TopoDS_Face& face, const Mapped& x, const Mapped& y,
+                                         Take take, Sides sides) {
   const Vec3 middle = 0.5 * (x.point + y.point);
   const gp_Pnt m(middle.x(), middle.y(), middle.z());
   double best = std::numeric_limits<double>::infinity();
@@ -183,7 +182,8 @@ TopoDS_Edge edge_on_face(const BrepPart::Impl& p, const Run& run, bool periodic,
   Geom2dAPI_Interpolate interpolate(points, periodic, 1e-12);
   interpolate.Perform();
   if (!interpolate.IsDone()) {
-    throw TopologyError(curve_name + ": no (u, v) interpolation on face " + std::to_string(run.face));
+    throw TopologyError(curve_name + ": no (u, v) interpolation on face " +
+                        std::to_string(run.face));
   }
   const Handle(Geom_Surface) surface = BRep_Tool::Surface(face_of(p, run.face));
   BRepBuilderAPI_MakeEdge make(interpolate.Curve(), surface);
@@ -217,8 +217,7 @@ DividedPart divide_closed_faces(const BrepPart& part) {
     // The history can name the pieces under another location (parts from
     // STEP assemblies); they still lie on the face's own surface.
     TopLoc_Location at;
-    const Handle(Geom_Surface) surface =
-        BRep_Tool::Surface(TopoDS::Face(original.faces(f)), at);
+    const Handle(Geom_Surface) surface = BRep_Tool::Surface(TopoDS::Face(original.faces(f)), at);
     for (int g = 1; g <= now.faces.Extent(); ++g) {
       TopLoc_Location there;
       if (BRep_Tool::Surface(TopoDS::Face(now.faces(g)), there) == surface && there == at) {
@@ -242,7 +241,8 @@ namespace {
 std::uint32_t piece_holding(const DividedPart& divided, std::uint32_t f, const Vec2& uv,
                             double tolerance) {
   const std::vector<std::uint32_t>& pieces = divided.pieces.at(f);
-  if (pieces.empty()) throw TopologyError("face " + std::to_string(f) + " was lost dividing the part");
+  if (pieces.empty())
+    throw TopologyError("face " + std::to_string(f) + " was lost dividing the part");
   for (std::uint32_t piece : pieces) {
     const TopoDS_Face& face = TopoDS::Face(divided.part.impl().faces(int(piece) + 1));
     BRepClass_FaceClassifier classify(face, gp_Pnt2d(uv.x(), uv.y()), tolerance);
@@ -252,8 +252,9 @@ std::uint32_t piece_holding(const DividedPart& divided, std::uint32_t f, const V
 }
 
 std::string curve_name(const SmoothBoundary& curve, std::size_t index) {
-  return "curve " + std::to_string(index) + " (materials " + std::to_string(int{curve.traced.left}) +
-         "/" + std::to_string(int{curve.traced.right}) + ")";
+  return "curve " + std::to_string(index) + " (materials " +
+         std::to_string(int{curve.traced.left}) + "/" + std::to_string(int{curve.traced.right}) +
+         ")";
 }
 
 // Every point of the curve on its face (a piece of it when `divided`).
@@ -279,7 +280,8 @@ std::vector<Vec3> curve_points_on_part(const BrepPart& part, const TessellatedPa
                                        const TriangleBvh& bvh, const SmoothBoundary& curve,
                                        std::size_t index) {
   std::vector<Vec3> out;
-  for (const Mapped& m : map_onto_faces(part, mesh, bvh, curve, curve_name(curve, index), nullptr)) {
+  for (const Mapped& m :
+       map_onto_faces(part, mesh, bvh, curve, curve_name(curve, index), nullptr)) {
     out.push_back(m.point);
   }
   return out;
@@ -345,8 +347,8 @@ CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, con
       out.edges.push_back(edge_on_face(p, r, closed && !crossed, tolerance, name));
     }
   } catch (const Standard_Failure& e) {
-    throw TopologyError(name + ": OpenCASCADE failed putting it on the faces: " +
-                        e.GetMessageString());
+    throw TopologyError(name +
+                        ": OpenCASCADE failed putting it on the faces: " + e.GetMessageString());
   }
   return out;
 }

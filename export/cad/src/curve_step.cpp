@@ -2,10 +2,6 @@
 // free of CGAL: their `Handle` macros clash.
 #include "shotpaint/export/cad/curve_step.h"
 
-#include <cmath>
-#include <string>
-#include <utility>
-
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRep_Builder.hxx>
 #include <GeomAPI_Interpolate.hxx>
@@ -15,8 +11,8 @@
 #include <STEPControl_Writer.hxx>
 #include <Standard_Failure.hxx>
 #include <StepRepr_RepresentationItem.hxx>
-#include <TCollection_HAsciiString.hxx>
 #include <TColgp_HArray1OfPnt.hxx>
+#include <TCollection_HAsciiString.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
 #include <TransferBRep.hxx>
@@ -24,17 +20,20 @@
 #include <Transfer_FinderProcess.hxx>
 #include <XSControl_TransferWriter.hxx>
 #include <XSControl_WorkSession.hxx>
+#include <cmath>
+#include <string>
+#include <utility>
 
 #include "occt_console.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {
 
 std::string curve_label(std::size_t index, const ExportCurve& curve) {
-  return "curve " + std::to_string(index) + " (materials " + std::to_string(int{curve.left}) +
-         "/" + std::to_string(int{curve.right}) + ")";
+  return "curve " + std::to_string(index) + " (materials " + std::to_string(int{curve.left}) + "/" +
+         std::to_string(int{curve.right}) + ")";
 }
 
 // Entity names end up in CAD trees; IGES labels hold 8 characters, so keep it short.
@@ -61,7 +60,8 @@ std::vector<gp_Pnt> distinct_points(const ExportCurve& curve, double tolerance) 
 
 TopoDS_Edge interpolated_edge(std::size_t index, const ExportCurve& curve, double tolerance) {
   for (const auto& p : curve.points) {
-    if (!p.allFinite()) throw InvalidInputError(curve_label(index, curve) + " has a non-finite point");
+    if (!p.allFinite())
+      throw InvalidInputError(curve_label(index, curve) + " has a non-finite point");
   }
   const std::vector<gp_Pnt> points = distinct_points(curve, tolerance);
   const std::size_t needed = curve.closed ? 3 : 2;
@@ -71,9 +71,11 @@ TopoDS_Edge interpolated_edge(std::size_t index, const ExportCurve& curve, doubl
                             " curve needs at least " + std::to_string(needed));
   }
   Handle(TColgp_HArray1OfPnt) array = new TColgp_HArray1OfPnt(1, static_cast<int>(points.size()));
-  for (std::size_t i = 0; i < points.size(); ++i) array->SetValue(static_cast<int>(i) + 1, points[i]);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    array->SetValue(static_cast<int>(i) + 1, points[i]);
   try {
-    GeomAPI_Interpolate interpolate(array, curve.closed ? Standard_True : Standard_False, tolerance);
+    GeomAPI_Interpolate interpolate(array, curve.closed ? Standard_True : Standard_False,
+                                    tolerance);
     interpolate.Perform();
     if (!interpolate.IsDone()) {
       throw InvalidInputError(curve_label(index, curve) + ": B-spline interpolation failed");
@@ -84,8 +86,8 @@ TopoDS_Edge interpolated_edge(std::size_t index, const ExportCurve& curve, doubl
     }
     return make_edge.Edge();
   } catch (const Standard_Failure& failure) {
-    throw InvalidInputError(curve_label(index, curve) + ": OpenCASCADE: " +
-                            failure.GetMessageString());
+    throw InvalidInputError(curve_label(index, curve) +
+                            ": OpenCASCADE: " + failure.GetMessageString());
   }
 }
 

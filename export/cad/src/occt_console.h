@@ -6,20 +6,19 @@
 // not safe against concurrent use.
 #pragma once
 
-#include <utility>
-#include <vector>
-
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <utility>
+#include <vector>
 
 namespace shotpaint::occt {
 
 class MutedConsole {
  public:
   MutedConsole() {
-    for (Message_SequenceOfPrinters::Iterator it(Message::DefaultMessenger()->Printers()); it.More();
-         it.Next()) {
+    for (Message_SequenceOfPrinters::Iterator it(Message::DefaultMessenger()->Printers());
+         it.More(); it.Next()) {
       if (it.Value()->IsKind(STANDARD_TYPE(Message_PrinterOStream))) {
         saved_.emplace_back(it.Value(), it.Value()->GetTraceLevel());
         it.Value()->SetTraceLevel(Message_Fail);

@@ -2,11 +2,10 @@
 // include this next to CGAL (their `Handle` macros clash).
 #pragma once
 
-#include <optional>
-#include <vector>
-
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Shape.hxx>
+#include <optional>
+#include <vector>
 
 #include "shotpaint/export/cad/brep_part.h"
 
@@ -14,11 +13,11 @@ namespace shotpaint {
 
 struct BrepPart::Impl {
   TopoDS_Shape shape;
-  TopTools_IndexedMapOfShape faces;   // 1-based, as OCCT's maps are
-  TopTools_IndexedMapOfShape solids;  // 1-based
-  std::vector<BrepBodyInfo> bodies;   // one per solid, same order
+  TopTools_IndexedMapOfShape faces;             // 1-based, as OCCT's maps are
+  TopTools_IndexedMapOfShape solids;            // 1-based
+  std::vector<BrepBodyInfo> bodies;             // one per solid, same order
   std::vector<std::optional<Rgb>> face_colors;  // one per face, 0-based
-  mutable std::optional<Box3> bounds;            // computed once, on first use
+  mutable std::optional<Box3> bounds;           // computed once, on first use
 
   // Fills the maps from `shape` and gives every solid and face an entry.
   void index();

@@ -1,12 +1,11 @@
 #include "shotpaint/export/cad/section_loft.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepOffsetAPI_ThruSections.hxx>
 #include <Standard_Failure.hxx>
+#include <algorithm>
+#include <cmath>
 #include <gp_Ax2.hxx>
 #include <gp_Elips.hxx>
 

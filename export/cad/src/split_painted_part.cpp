@@ -31,8 +31,7 @@ void require_painting_on_part(const PaintedMesh& painting, const TessellatedPart
                               const std::string& what, const std::string& part_name) {
   const TriangleMesh& painted = painting.base();
   if (painted.positions == part.mesh.positions && painted.triangles == part.mesh.triangles) return;
-  const double tolerance =
-      2.0 * part.linear_deflection + 1e-6 * bounding_box(part.mesh).diagonal();
+  const double tolerance = 2.0 * part.linear_deflection + 1e-6 * bounding_box(part.mesh).diagonal();
   const double from_part = farthest_from(painted.positions, TriangleBvh(part.mesh));
   const double from_painting = farthest_from(part.mesh.positions, painting.surface());
   if (from_part <= tolerance && from_painting <= tolerance) return;
@@ -52,7 +51,8 @@ PaintedPartSplit split_painted_part(const BrepPart& part, const TessellatedPart&
   require_painting_on_part(painting, mesh, "split", "the part");
   PaintedPartSplit out;
   out.boundaries = smooth_painting_boundaries(painting, boundaries, options.on_step);
-  out.split = split_part(part, mesh, out.boundaries.leaves, out.boundaries.curves, materials, options);
+  out.split =
+      split_part(part, mesh, out.boundaries.leaves, out.boundaries.curves, materials, options);
   return out;
 }
 

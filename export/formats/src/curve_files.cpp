@@ -3,19 +3,19 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {
 
 // NaN and infinity have no JSON or OBJ spelling; refuse them before anything
 // is written rather than emit a file a reader rejects.
-void require_finite_points(const std::vector<ExportCurve>& curves, const std::filesystem::path& path) {
+void require_finite_points(const std::vector<ExportCurve>& curves,
+                           const std::filesystem::path& path) {
   for (std::size_t c = 0; c < curves.size(); ++c) {
     const auto& points = curves[c].points;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -73,9 +73,8 @@ void write_curves_json(const std::filesystem::path& path, const std::vector<Expo
   }
   // nlohmann prints doubles with round-trip precision, so nothing is lost.
   const std::string text = nlohmann::json{{"curves", std::move(list)}}.dump(1) + "\n";
-  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    write_text(temporary, path, text);
-  });
+  write_file_atomically(
+      path, [&](const std::filesystem::path& temporary) { write_text(temporary, path, text); });
 }
 
 void write_curves_obj(const std::filesystem::path& path, const std::vector<ExportCurve>& curves) {
@@ -103,14 +102,14 @@ void write_curves_obj(const std::filesystem::path& path, const std::vector<Expor
       text += '\n';
     }
     text += 'l';
-    for (std::size_t i = 0; i < curve.points.size(); ++i) text += ' ' + std::to_string(first_vertex + i);
+    for (std::size_t i = 0; i < curve.points.size(); ++i)
+      text += ' ' + std::to_string(first_vertex + i);
     if (curve.closed) text += ' ' + std::to_string(first_vertex);
     text += '\n';
     first_vertex += curve.points.size();
   }
-  write_file_atomically(path, [&](const std::filesystem::path& temporary) {
-    write_text(temporary, path, text);
-  });
+  write_file_atomically(
+      path, [&](const std::filesystem::path& temporary) { write_text(temporary, path, text); });
 }
 
 }  // namespace shotpaint

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "shotpaint/geometry/boundary/boundary_curves.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 

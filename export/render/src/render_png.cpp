@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "shotpaint/export/render/pov_scene.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 extern char** environ;
 

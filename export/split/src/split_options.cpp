@@ -57,7 +57,8 @@ void check_skin_fits(double thickness, const Box3& part, const std::string& what
   if (!(thickness < smallest)) {
     throw InvalidInputError(what + ": a skin " + number(thickness) +
                             " thick does not fit in the part: the skin thickness must be less "
-                            "than the part's smallest extent, " + number(smallest));
+                            "than the part's smallest extent, " +
+                            number(smallest));
   }
 }
 

@@ -9,9 +9,9 @@
 #include <span>
 #include <string>
 
+#include "shotpaint/geometry/boundary/surface_projection.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
-#include "shotpaint/geometry/boundary/surface_projection.h"
 
 namespace shotpaint {
 namespace {
@@ -691,8 +691,8 @@ std::vector<SmoothBoundary> smooth_boundaries(const LeafMesh& leaves, const Tria
   for (std::size_t c = 0; c < count; ++c) {
     const BoundaryCurve& traced = traced_curves[c];
     closed[c] = traced.closed;
-    projected[c] = project_onto_surface(surface, fit_curve(traced, leaves, around, options, &folds[c]),
-                                        traced.closed, projection);
+    projected[c] = project_onto_surface(
+        surface, fit_curve(traced, leaves, around, options, &folds[c]), traced.closed, projection);
   }
   // Moving a tight bend out to where the tool's edge ran, or smoothing across
   // a neck narrower than the key spacing, can fold a curve over itself or

@@ -10,11 +10,11 @@
 #include <utility>
 
 #include "shotpaint/geometry/boundary/boundary_trace.h"
+#include "shotpaint/geometry/boundary/surface_projection.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/leaf_mesh.h"
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/subdivision.h"
-#include "shotpaint/geometry/boundary/surface_projection.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 namespace {

@@ -13,8 +13,8 @@
 
 #include "curve_repaint_split.h"
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 namespace {

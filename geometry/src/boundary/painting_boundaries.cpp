@@ -16,7 +16,9 @@ PaintingBoundaries smooth_painting_boundaries(
     // leaves are out: the painting and its history stay as they were, and no
     // copy of a large forest is made unless it is to be kept.
     painting.edit_then_take_back(
-        [&](SubdivisionForest& forest) { out.corners = filter_sharp_corners(forest, options.corners); },
+        [&](SubdivisionForest& forest) {
+          out.corners = filter_sharp_corners(forest, options.corners);
+        },
         [&](const SubdivisionForest& filtered) {
           out.leaves = extract_leaf_mesh(filtered);
           if (options.keep_filtered) out.filtered = filtered;

@@ -49,7 +49,8 @@ double trim_edge_length(const SubdivisionForest& forest, Material region,
     throw InvalidInputError(name + " is nowhere on the part (it has materials " + listed(present) +
                             "): no boundary to trim");
   }
-  if (sizes.empty()) throw InvalidInputError(name + " meets no other material: no boundary to trim");
+  if (sizes.empty())
+    throw InvalidInputError(name + " meets no other material: no boundary to trim");
   auto middle = sizes.begin() + sizes.size() / 2;
   std::nth_element(sizes.begin(), middle, sizes.end());
   return *middle;

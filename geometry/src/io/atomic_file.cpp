@@ -1,10 +1,11 @@
 #include "shotpaint/geometry/io/atomic_file.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <fstream>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "shotpaint/geometry/errors.h"
 

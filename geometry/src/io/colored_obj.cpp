@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "leaf_mesh_check.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {
@@ -30,7 +30,8 @@ void write_colored_obj(const std::filesystem::path& path, const LeafMesh& leaves
   require_writable(leaves, "write_colored_obj");
   const TriangleMesh& mesh = leaves.mesh;
   std::vector<std::vector<std::uint32_t>> by_material(kMaterialCount);
-  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) by_material[leaves.materials[t]].push_back(t);
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    by_material[leaves.materials[t]].push_back(t);
 
   std::filesystem::path library = path;
   library.replace_extension(".mtl");

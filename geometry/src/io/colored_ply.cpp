@@ -4,9 +4,9 @@
 #include <cstring>
 #include <string>
 
-#include "shotpaint/geometry/io/atomic_file.h"
-#include "shotpaint/geometry/errors.h"
 #include "leaf_mesh_check.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {
@@ -21,11 +21,15 @@ std::string header(std::size_t vertices, std::size_t faces) {
   return "ply\n"
          "format binary_little_endian 1.0\n"
          "comment Shotpaint painted mesh: face colour and material id per leaf triangle\n"
-         "element vertex " + std::to_string(vertices) + "\n"
+         "element vertex " +
+         std::to_string(vertices) +
+         "\n"
          "property float x\n"
          "property float y\n"
          "property float z\n"
-         "element face " + std::to_string(faces) + "\n"
+         "element face " +
+         std::to_string(faces) +
+         "\n"
          "property list uchar int vertex_indices\n"
          "property uchar red\n"
          "property uchar green\n"

@@ -4,8 +4,8 @@
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 
@@ -15,7 +15,8 @@ inline void require_writable(const LeafMesh& leaves, const std::string& writer) 
   const TriangleMesh& mesh = leaves.mesh;
   if (leaves.materials.size() != mesh.triangles.size()) {
     throw InvalidInputError(writer + ": " + std::to_string(leaves.materials.size()) +
-                            " materials for " + std::to_string(mesh.triangles.size()) + " triangles");
+                            " materials for " + std::to_string(mesh.triangles.size()) +
+                            " triangles");
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Material m = leaves.materials[t];

@@ -110,8 +110,8 @@ MaterialTable read_materials_json(const std::filesystem::path& path) {
 void write_materials_json(const std::filesystem::path& path, const MaterialTable& materials,
                           Material last) {
   if (last >= kMaterialCount) {
-    throw InvalidInputError("materials: the last id " + std::to_string(int{last}) + " is outside 0.." +
-                            std::to_string(kMaterialCount - 1));
+    throw InvalidInputError("materials: the last id " + std::to_string(int{last}) +
+                            " is outside 0.." + std::to_string(kMaterialCount - 1));
   }
   nlohmann::json list = nlohmann::json::array();
   for (Material m = 0; m <= last; ++m) {

@@ -13,7 +13,7 @@ namespace {
 constexpr const char* kAttribute = "slic3rpe:mmu_segmentation";
 // What PrusaSlicer's extruder states reach: material m is state m + 1.
 constexpr Material kMaxState = kMaterialsIn3mf;
-constexpr Material kMixed = 0xFF;           // a subtree holding more than one state
+constexpr Material kMixed = 0xFF;  // a subtree holding more than one state
 // Resampling stops this many bisections below the base triangle (12 halvings
 // of the edge length), which bounds the leaf count of a hostile file.
 constexpr int kMaxResampleDepth = 24;
@@ -160,9 +160,9 @@ using Tri2 = std::array<Vec2, 3>;
 const Tri2 kBaseParams = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1)};
 
 struct TreeGeometry {
-  std::vector<Tri2> cell;            // per tree node
-  std::vector<double> size;          // longest edge in 3D, per node
-  std::vector<Material> uniform;     // the one material of the subtree, or kMixed
+  std::vector<Tri2> cell;         // per tree node
+  std::vector<double> size;       // longest edge in 3D, per node
+  std::vector<Material> uniform;  // the one material of the subtree, or kMixed
   std::vector<std::vector<std::uint32_t>> children;
 };
 
@@ -268,7 +268,7 @@ Tri2 forest_params(const SubdivisionForest& forest, NodeId id, int* depth) {
 
 struct Overlap {
   std::uint64_t materials = 0;  // bit k: material k occurs under the leaf
-  double finest = 1e300;     // size of the smallest uniform cell met
+  double finest = 1e300;        // size of the smallest uniform cell met
 };
 
 Overlap overlap_with(const TreeGeometry& g, const Tri2& leaf) {
@@ -363,7 +363,8 @@ std::string encode_paint_tree(const PaintTree& tree) {
     }
   }
   std::string text(nibbles.size(), '0');
-  for (std::size_t k = 0; k < nibbles.size(); ++k) text[nibbles.size() - 1 - k] = hex_digit(nibbles[k]);
+  for (std::size_t k = 0; k < nibbles.size(); ++k)
+    text[nibbles.size() - 1 - k] = hex_digit(nibbles[k]);
   return text;
 }
 
@@ -405,8 +406,7 @@ PaintTree decode_paint_tree(std::string_view text, std::size_t triangle_index) {
       const int state = code >> 2;
       n.state = static_cast<Material>(state < 3 ? state : 3 + next_nibble());
       if (n.state > kMaxState) {
-        throw ParseError(kAttribute, where,
-                         "state " + std::to_string(n.state) + " exceeds 15");
+        throw ParseError(kAttribute, where, "state " + std::to_string(n.state) + " exceeds 15");
       }
     }
     stream.push_back(n);
@@ -462,8 +462,8 @@ std::string mmu_segmentation_of(const SubdivisionForest& forest, NodeId root) {
 std::size_t apply_paint_trees(SubdivisionForest& forest, const std::vector<PaintTree>& trees) {
   const std::size_t count = forest.base_triangle_count();
   if (trees.size() != count) {
-    throw InvalidInputError("apply_paint_trees: " + std::to_string(trees.size()) +
-                            " trees for " + std::to_string(count) + " base triangles");
+    throw InvalidInputError("apply_paint_trees: " + std::to_string(trees.size()) + " trees for " +
+                            std::to_string(count) + " base triangles");
   }
   static const PaintTree kUnpainted{PaintTreeNode{}};
   std::vector<const PaintTree*> tree(count);
@@ -484,10 +484,12 @@ std::size_t apply_paint_trees(SubdivisionForest& forest, const std::vector<Paint
   // conforming neighbour's own tree contains, so one pass rebuilds them all;
   // the check afterwards catches trees that are not of that kind.
   for (std::size_t i = 0; i < count; ++i) {
-    if (!foreign[i] && !rebuild_tree(forest, static_cast<NodeId>(i), *tree[i], end[i])) foreign[i] = 1;
+    if (!foreign[i] && !rebuild_tree(forest, static_cast<NodeId>(i), *tree[i], end[i]))
+      foreign[i] = 1;
   }
   for (std::size_t i = 0; i < count; ++i) {
-    if (!foreign[i] && !forest_matches(forest, static_cast<NodeId>(i), *tree[i], end[i])) foreign[i] = 1;
+    if (!foreign[i] && !forest_matches(forest, static_cast<NodeId>(i), *tree[i], end[i]))
+      foreign[i] = 1;
   }
   for (std::size_t i = 0; i < count; ++i) {
     if (!foreign[i]) set_tree_materials(forest, static_cast<NodeId>(i), *tree[i], end[i]);

@@ -11,8 +11,8 @@
 #include <unordered_map>
 
 #include "mesh_reader_support.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/io/mesh_io.h"
 
 namespace shotpaint {

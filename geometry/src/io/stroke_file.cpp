@@ -8,8 +8,8 @@
 #include <set>
 
 #include "json_errors.h"
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/materials.h"
 
 namespace shotpaint {
@@ -118,7 +118,8 @@ ParsedLine parse_line(const std::string& text, const LineContext& context) {
   // A haptic session's record of the tick each sample came from: checked,
   // not used for painting.
   if (object.contains("f")) vector3(object["f"], "f", context);
-  if (object.contains("b") && !(object["b"].is_number_unsigned() && object["b"].get<std::uint64_t>() <= 0xFFFFFFFFu)) {
+  if (object.contains("b") &&
+      !(object["b"].is_number_unsigned() && object["b"].get<std::uint64_t>() <= 0xFFFFFFFFu)) {
     context.fail("buttons \"b\" must be a whole number 0..4294967295, got " + object["b"].dump());
   }
   return parsed;

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <map>
 
-#include "shotpaint/geometry/io/atomic_file.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/atomic_file.h"
 
 namespace shotpaint {
 namespace {

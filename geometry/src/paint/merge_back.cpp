@@ -30,8 +30,7 @@ std::size_t merge_uniform(SubdivisionForest& forest, std::vector<NodeId>& candid
     const ForestNode& n = forest.node(id);
     if (!n.alive || n.is_leaf() || !children_uniform(forest, n)) continue;
     const NodeId partner = forest.partner_of(id);
-    if (keep && (meets(forest, id, *keep) ||
-                 (partner != kNone && meets(forest, partner, *keep)))) {
+    if (keep && (meets(forest, id, *keep) || (partner != kNone && meets(forest, partner, *keep)))) {
       if (deferred) deferred->push_back(id);
       continue;
     }

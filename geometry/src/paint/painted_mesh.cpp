@@ -64,15 +64,15 @@ void PaintedMesh::validate(const StrokeSample& s) const {
   } else if (!std::isfinite(s.radius) || s.radius <= 0.0) {
     what << "brush radius must be a positive number, got " << s.radius;
   } else if (s.radius > 10.0 * diagonal_) {
-    what << "brush radius " << s.radius << " is more than 10 times the part's size ("
-         << diagonal_ << ")";
+    what << "brush radius " << s.radius << " is more than 10 times the part's size (" << diagonal_
+         << ")";
   } else if (s.radius < 1e-6 * diagonal_) {
-    what << "brush radius " << s.radius << " is below a millionth of the part's size ("
-         << diagonal_ << ")";
+    what << "brush radius " << s.radius << " is below a millionth of the part's size (" << diagonal_
+         << ")";
   } else if (s.material >= kMaterialCount) {
     what << "material " << int(s.material) << " does not exist (0.." << kMaterialCount - 1 << ")";
-  } else if (s.force_direction && !(s.force_direction->allFinite() &&
-                                    s.force_direction->norm() > 0.0)) {
+  } else if (s.force_direction &&
+             !(s.force_direction->allFinite() && s.force_direction->norm() > 0.0)) {
     what << "force direction must be a non-zero finite vector";
   } else {
     return;
@@ -199,8 +199,8 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
   result.contact = true;
   const Vec3 force =
       s.force_direction ? Vec3(s.force_direction->normalized()) : surface_normal(hit);
-  const bool joined = previous_ && previous_->sample.radius == radius &&
-                      previous_->sample.material == s.material;
+  const bool joined =
+      previous_ && previous_->sample.radius == radius && previous_->sample.material == s.material;
   const Vec3 start = joined ? previous_->sample.position : s.position;
 
   const Capsule influence{start, s.position, options_.influence_factor * radius};
@@ -216,7 +216,8 @@ SampleResult PaintedMesh::add_sample(const StrokeSample& s) {
   NodeId seeds[2];
   std::size_t seed_count = 0;
   seeds[seed_count++] = forest_.locate_leaf(hit.triangle, hit.point);
-  if (joined) seeds[seed_count++] = forest_.locate_leaf(previous_->hit.triangle, previous_->hit.point);
+  if (joined)
+    seeds[seed_count++] = forest_.locate_leaf(previous_->hit.triangle, previous_->hit.point);
   const ToolSweep sweep{tool, joined ? previous_->force : force, force, s.material};
   result.leaves_changed =
       paint_sweep(forest_, sweep, std::span<const NodeId>(seeds, seed_count), paint_scratch_)

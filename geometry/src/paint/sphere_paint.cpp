@@ -1,6 +1,5 @@
 #include "shotpaint/geometry/paint/sphere_paint.h"
 
-
 namespace shotpaint {
 namespace {
 

@@ -111,7 +111,8 @@ SubdivisionForest::SubdivisionForest(const TriangleMesh& base) {
       nodes_[uses[i].triangle].neighbor[uses[i].edge] = uses[i + 1].triangle;
       nodes_[uses[i + 1].triangle].neighbor[uses[i + 1].edge] = uses[i].triangle;
     } else if (j - i > 2) {
-      for (std::size_t k = i; k < j; ++k) nodes_[uses[k].triangle].locked_edges |= 1 << uses[k].edge;
+      for (std::size_t k = i; k < j; ++k)
+        nodes_[uses[k].triangle].locked_edges |= 1 << uses[k].edge;
     }
     i = j;
   }
@@ -216,8 +217,8 @@ void SubdivisionForest::release_vertex(VertexId v, bool appended) {
   free_vertices_.push_back(v);
 }
 
-void SubdivisionForest::init_child(NodeId child, NodeId parent, VertexId a, VertexId b,
-                                   VertexId c, std::uint8_t locked_edges) {
+void SubdivisionForest::init_child(NodeId child, NodeId parent, VertexId a, VertexId b, VertexId c,
+                                   std::uint8_t locked_edges) {
   ForestNode& n = nodes_[child];
   n = dead_node();
   n.v = {a, b, c};
@@ -432,7 +433,7 @@ NodeId SubdivisionForest::locate_leaf(NodeId root, const Vec3& point) const {
     const double side_b = (m - a).cross(b - a).dot(n);
     const double side_p = (m - a).cross(point - a).dot(n);
     id = (side_p == 0.0 || (side_p > 0.0) == (side_b > 0.0)) ? node.first_child
-                                                            : node.first_child + 1;
+                                                             : node.first_child + 1;
   }
   return id;
 }

@@ -105,8 +105,7 @@ void TriangleBvh::bound_oriented(std::uint32_t index, std::uint32_t begin, std::
   o.flat = (hi[0] - lo[0]) < 0.25 * sides.minCoeff() ? 1u : 0u;
 }
 
-double TriangleBvh::node_distance_squared(std::uint32_t index, const Vec3& p,
-                                          double best) const {
+double TriangleBvh::node_distance_squared(std::uint32_t index, const Vec3& p, double best) const {
   const double aligned = box_distance_squared(nodes_[index].box, p);
   // The turned box costs a frame; a node the aligned one prunes skips it.
   if (oriented_.empty() || aligned >= best) return aligned;
@@ -114,8 +113,8 @@ double TriangleBvh::node_distance_squared(std::uint32_t index, const Vec3& p,
   if (!o.flat) return aligned;
   double turned = 0.0;
   for (int k = 0; k < 3; ++k) {
-    const double u = double(o.axes[k][0]) * p.x() + double(o.axes[k][1]) * p.y() +
-                     double(o.axes[k][2]) * p.z();
+    const double u =
+        double(o.axes[k][0]) * p.x() + double(o.axes[k][1]) * p.y() + double(o.axes[k][2]) * p.z();
     const double d = std::max({0.0, double(o.lo[k]) - u, u - double(o.hi[k])});
     turned += d * d;
   }
@@ -145,9 +144,8 @@ SurfaceHit TriangleBvh::closest_point(const Vec3& p, double max_distance,
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const std::uint32_t t = order_[i];
         const Tri& tri = mesh_.triangles[t];
-        const TrianglePoint q = closest_point_on_triangle(p, mesh_.positions[tri[0]],
-                                                          mesh_.positions[tri[1]],
-                                                          mesh_.positions[tri[2]]);
+        const TrianglePoint q = closest_point_on_triangle(
+            p, mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]);
         if (q.distance_squared < best) {
           best = q.distance_squared;
           hit.triangle = t;

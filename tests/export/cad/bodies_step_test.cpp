@@ -30,9 +30,9 @@
 #include <utility>
 #include <vector>
 
-#include "shotpaint/export/cad/body_meshes.h"
 #include "export/export_test_support.h"
 #include "occt_part.h"
+#include "shotpaint/export/cad/body_meshes.h"
 #include "shotpaint/geometry/errors.h"
 
 namespace shotpaint {

@@ -2,15 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <vector>
-
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
-#include <BRepCheck_Analyzer.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepCheck_Analyzer.hxx>
 #include <BRepOffsetAPI_ThruSections.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
@@ -18,23 +15,25 @@
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
+#include <GeomConvert.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <Geom_Circle.hxx>
-#include <GeomConvert.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
+#include <TopLoc_Location.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Wire.hxx>
-#include <gp_Ax2.hxx>
+#include <cmath>
 #include <gp_Ax1.hxx>
+#include <gp_Ax2.hxx>
 #include <gp_Trsf.hxx>
 #include <gp_Vec.hxx>
-#include <TopLoc_Location.hxx>
 #include <math.hxx>
 #include <math_Vector.hxx>
+#include <vector>
 
 #include "occt_part.h"
 #include "shotpaint/samples/toothbrush.h"
@@ -89,7 +88,8 @@ BumpySheet bumpy_sheet() {
   const double z[4][4] = {{4, 6, 5, 3}, {7, 2, 8, 5}, {3, 9, 1, 6}, {5, 4, 7, 4}};
   TColgp_Array2OfPnt poles(1, 4, 1, 4);
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) poles(i + 1, j + 1) = gp_Pnt(-2.0 + 14.0 * i / 3.0, -2.0 + 14.0 * j / 3.0, z[i][j]);
+    for (int j = 0; j < 4; ++j)
+      poles(i + 1, j + 1) = gp_Pnt(-2.0 + 14.0 * i / 3.0, -2.0 + 14.0 * j / 3.0, z[i][j]);
   }
   TColStd_Array1OfReal knots(1, 2);
   knots(1) = 0.0;
@@ -190,16 +190,18 @@ TEST(BodyChecks, AccurateVolumeOfTheToothbrushSplitByABall) {
 }
 
 TEST(BodyChecks, AccurateVolumeOfNothingIsZero) {
-  const TopoDS_Shape apart = BRepAlgoAPI_Common(BRepPrimAPI_MakeBox(1.0, 1.0, 1.0).Shape(),
-                                                BRepPrimAPI_MakeSphere(gp_Pnt(10.0, 0.0, 0.0), 1.0).Shape())
-                                 .Shape();
+  const TopoDS_Shape apart =
+      BRepAlgoAPI_Common(BRepPrimAPI_MakeBox(1.0, 1.0, 1.0).Shape(),
+                         BRepPrimAPI_MakeSphere(gp_Pnt(10.0, 0.0, 0.0), 1.0).Shape())
+          .Shape();
   EXPECT_EQ(accurate_volume(apart), 0.0);
 }
 
 TEST(BodyChecks, TwoTouchingBoxes) {
   const TopoDS_Shape left = BRepPrimAPI_MakeBox(gp_Pnt(0.0, 0.0, 0.0), 4.0, 3.0, 2.0).Shape();
   const TopoDS_Shape right = BRepPrimAPI_MakeBox(gp_Pnt(4.0, 0.0, 0.0), 5.0, 3.0, 2.0).Shape();
-  const BrepPart bodies = make_bodies({left, right}, {BrepBodyInfo{"left", {}, {}}, BrepBodyInfo{"right", {}, {}}});
+  const BrepPart bodies =
+      make_bodies({left, right}, {BrepBodyInfo{"left", {}, {}}, BrepBodyInfo{"right", {}, {}}});
   const SplitReport report = check_bodies(bodies, 24.0 + 30.0);
   ASSERT_EQ(report.bodies.size(), 2u);
   EXPECT_EQ(report.bodies[0].name, "left");
@@ -222,8 +224,8 @@ TEST(BodyChecks, BodiesCheckedAgainstTheirPartShareItsFaces) {
   const TopoDS_Shape ball = BRepPrimAPI_MakeSphere(gp_Pnt(10.0, 5.0, 5.0), 3.0).Shape();
   const TopoDS_Shape outside = BRepAlgoAPI_Cut(box, ball).Shape();
   const TopoDS_Shape inside = BRepAlgoAPI_Common(box, ball).Shape();
-  const BrepPart bodies = make_bodies({outside, inside}, {BrepBodyInfo{"outside", {}, {}},
-                                                          BrepBodyInfo{"inside", {}, {}}});
+  const BrepPart bodies = make_bodies(
+      {outside, inside}, {BrepBodyInfo{"outside", {}, {}}, BrepBodyInfo{"inside", {}, {}}});
   const SplitReport report = check_bodies(bodies, box);
   ASSERT_EQ(report.bodies.size(), 2u);
   const double half_ball = 0.5 * 4.0 / 3.0 * M_PI * 27.0;

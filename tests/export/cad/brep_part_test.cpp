@@ -2,10 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
-#include <string>
-
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepTools.hxx>
@@ -13,10 +9,13 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Shell.hxx>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
-#include "shotpaint/export/cad/brep_tessellation.h"
 #include "export/export_test_support.h"
 #include "occt_part.h"
+#include "shotpaint/export/cad/brep_tessellation.h"
 #include "shotpaint/geometry/errors.h"
 
 namespace shotpaint {

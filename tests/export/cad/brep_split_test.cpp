@@ -2,10 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <BRepPrimAPI_MakeBox.hxx>
 #include <cmath>
 #include <string>
-
-#include <BRepPrimAPI_MakeBox.hxx>
 
 #include "export/export_test_support.h"
 #include "occt_part.h"
@@ -61,9 +60,11 @@ PaintedBrush paint_brush(double radius, Material material = 1) {
 
 void expect_sound(const BrepSplitResult& r, double part_volume) {
   for (const BodyReport& body : r.report.bodies) {
-    std::printf("  body %s: volume %.4f valid %d closed %d\n", body.name.c_str(), body.volume, body.valid, body.closed);
+    std::printf("  body %s: volume %.4f valid %d closed %d\n", body.name.c_str(), body.volume,
+                body.valid, body.closed);
   }
-  std::printf("  part %.4f, sum error %.3g, overlap %.3g\n", part_volume, r.report.volume_sum_error, r.report.overlap_volume);
+  std::printf("  part %.4f, sum error %.3g, overlap %.3g\n", part_volume, r.report.volume_sum_error,
+              r.report.overlap_volume);
   for (const BodyReport& body : r.report.bodies) {
     EXPECT_TRUE(body.valid) << body.name;
     EXPECT_TRUE(body.closed) << body.name;
@@ -120,7 +121,8 @@ TEST(BrepSplit, SkinUnderAThumbPadOnTheToothbrush) {
   // The check: the skin is t thick (1%) wherever the geometry allows.
   ASSERT_EQ(r.skin_thickness.size(), 1u);
   const SkinThickness& t = r.skin_thickness[0];
-  std::printf("  thickness over %zu rays: min %.5f median %.5f max %.5f\n", t.samples, t.min, t.median, t.max);
+  std::printf("  thickness over %zu rays: min %.5f median %.5f max %.5f\n", t.samples, t.min,
+              t.median, t.max);
   EXPECT_GT(t.samples, 20u);
   EXPECT_NEAR(t.median, options.thickness, 0.01 * options.thickness);
   EXPECT_NEAR(t.min, options.thickness, 0.01 * options.thickness);
@@ -180,8 +182,9 @@ TEST(BrepSplit, SkinOnRealStepParts) {
     int samples;
     double radius, thickness;
   };
-  for (const Case& c : {Case{"screw.step", {-27.9, -0.83, -20.0}, {-27.9, -0.83, -13.0}, 8, 2.5, 1.0},
-                        Case{"linkrods.step", {5.55, 2.3, 0.97}, {6.05, 2.3, 0.97}, 6, 0.2, 0.1}}) {
+  for (const Case& c :
+       {Case{"screw.step", {-27.9, -0.83, -20.0}, {-27.9, -0.83, -13.0}, 8, 2.5, 1.0},
+        Case{"linkrods.step", {5.55, 2.3, 0.97}, {6.05, 2.3, 0.97}, 6, 0.2, 0.1}}) {
     SCOPED_TRACE(c.file);
     const PaintedBrush b = paint_real(c.file, c.from, c.to, c.samples, c.radius);
     ASSERT_EQ(b.curves.size(), 1u);
@@ -203,7 +206,8 @@ TEST(BrepSplit, SkinUnderAWholeFaceOfABox) {
   const auto& x = b.leaves.mesh.positions;
   for (std::size_t t = 0; t < b.leaves.mesh.triangles.size(); ++t) {
     const Tri& q = b.leaves.mesh.triangles[t];
-    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99) b.leaves.materials[t] = 1;
+    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99)
+      b.leaves.materials[t] = 1;
   }
   b.curves = smooth_boundaries(b.leaves, TriangleBvh(b.leaves.mesh));
   ASSERT_EQ(b.curves.size(), 1u);
@@ -219,13 +223,15 @@ TEST(BrepSplit, ABandCannotBeCutThrough) {
   SplitOptions options;
   options.mode = SplitMode::kCut;
   // No direction: the band's normals cancel out.
-  EXPECT_NE(test::message_of([&] { split_part(b.part, b.mesh, b.leaves, b.curves, materials, options); })
-                .find("wraps round the part"),
+  EXPECT_NE(test::message_of([&] {
+              split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+            }).find("wraps round the part"),
             std::string::npos);
   // Along the handle's axis the cut would slide along the surface.
   options.direction = Vec3::UnitX();
-  EXPECT_NE(test::message_of([&] { split_part(b.part, b.mesh, b.leaves, b.curves, materials, options); })
-                .find("would run along the part's surface"),
+  EXPECT_NE(test::message_of([&] {
+              split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
+            }).find("would run along the part's surface"),
             std::string::npos);
 }
 

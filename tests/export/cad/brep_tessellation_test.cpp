@@ -2,16 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <GProp_GProps.hxx>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <utility>
-
-#include <BRepPrimAPI_MakeCylinder.hxx>
-#include <BRepPrimAPI_MakeSphere.hxx>
-#include <BRepGProp.hxx>
-#include <GProp_GProps.hxx>
-#include <BRepCheck_Analyzer.hxx>
 
 #include "export/export_test_support.h"
 #include "occt_part.h"
@@ -51,7 +50,7 @@ TEST(BrepTessellation, FacePointsLieOnTheExactSurface) {
     worst_exact = std::max(worst_exact, std::abs(p.point.norm() - 10.0));
     worst_mesh = std::max(worst_mesh, (p.point - x).norm());
   }
-  EXPECT_LT(worst_exact, 1e-9);  // on the sphere
+  EXPECT_LT(worst_exact, 1e-9);                      // on the sphere
   EXPECT_LE(worst_mesh, 2.0 * t.linear_deflection);  // and near the triangle it came from
   EXPECT_GT(worst_mesh, 0.0);
 }

@@ -4,8 +4,8 @@
 
 #include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
-#include <TopoDS_Compound.hxx>
 #include <BRep_Builder.hxx>
+#include <TopoDS_Compound.hxx>
 
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -40,8 +40,9 @@ TEST(BrepText, EachSolidCrossesOnItsOwn) {
 }
 
 TEST(BrepText, TextThatIsNotAShapeIsAParseError) {
-  for (const std::string& bad : {std::string(), std::string("hello"),
-                                std::string("DBRep_DrawableShape\n\nCASCADE Topology V1\nLocations 3\n")}) {
+  for (const std::string& bad :
+       {std::string(), std::string("hello"),
+        std::string("DBRep_DrawableShape\n\nCASCADE Topology V1\nLocations 3\n")}) {
     EXPECT_THROW(part_from_brep_text(bad), ParseError) << bad;
   }
   // A real shape cut short.

@@ -1,14 +1,6 @@
 #include "shotpaint/export/cad/curve_step.h"
 
 #include <gtest/gtest.h>
-
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <numbers>
-#include <sstream>
-#include <string>
 #include <unistd.h>
 
 #include <BRepAdaptor_Curve.hxx>
@@ -19,8 +11,15 @@
 #include <IGESControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TopExp.hxx>
-#include <TopoDS.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
 
 #include "shotpaint/geometry/errors.h"
 
@@ -41,7 +40,8 @@ double distance_to_circle(const gp_Pnt& p, const Circle& circle) {
   return std::hypot(std::hypot(dx, dy) - circle.radius, dz);
 }
 
-std::vector<Vec3> arc_points(const Circle& circle, double from, double to, int count, bool end_inclusive) {
+std::vector<Vec3> arc_points(const Circle& circle, double from, double to, int count,
+                             bool end_inclusive) {
   std::vector<Vec3> points;
   const int steps = end_inclusive ? count - 1 : count;
   for (int i = 0; i < count; ++i) {
@@ -80,7 +80,8 @@ fs::path fresh_folder(const std::string& name) {
 }
 
 std::size_t entry_count(const fs::path& folder) {
-  return static_cast<std::size_t>(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
+  return static_cast<std::size_t>(
+      std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
 std::string read_text(const fs::path& path) {
@@ -120,7 +121,8 @@ double max_distance_along(const TopoDS_Edge& edge, const Circle& circle) {
   double worst = 0.0;
   const int samples = 1000;
   for (int i = 0; i <= samples; ++i) {
-    const double t = curve.FirstParameter() + (curve.LastParameter() - curve.FirstParameter()) * i / samples;
+    const double t =
+        curve.FirstParameter() + (curve.LastParameter() - curve.FirstParameter()) * i / samples;
     worst = std::max(worst, distance_to_circle(curve.Value(t), circle));
   }
   return worst;
@@ -168,8 +170,8 @@ TEST_P(CurveCad, CircleAndArcReadBackAsTwoEdgesOnTheirCircles) {
   EXPECT_LT(max_distance_along(closed_edge, kLoop), 1e-4);
   EXPECT_LT(max_sample_gap(closed_edge, loop.points), 1e-6);
   // Once round, not a fragment of the loop nor twice round.
-  EXPECT_NEAR(GCPnts_AbscissaPoint::Length(BRepAdaptor_Curve(closed_edge)), 2.0 * std::numbers::pi * kLoop.radius,
-              1e-3);
+  EXPECT_NEAR(GCPnts_AbscissaPoint::Length(BRepAdaptor_Curve(closed_edge)),
+              2.0 * std::numbers::pi * kLoop.radius, 1e-3);
 
   EXPECT_LT(max_distance_along(open_edge, kArc), 1e-4);
   EXPECT_LT(max_sample_gap(open_edge, arc.points), 1e-6);
@@ -178,7 +180,8 @@ TEST_P(CurveCad, CircleAndArcReadBackAsTwoEdgesOnTheirCircles) {
   const gp_Pnt b = open_curve.Value(open_curve.LastParameter());
   const gp_Pnt front(arc.points.front().x(), arc.points.front().y(), arc.points.front().z());
   const gp_Pnt back(arc.points.back().x(), arc.points.back().y(), arc.points.back().z());
-  EXPECT_LT(std::min(a.Distance(front) + b.Distance(back), a.Distance(back) + b.Distance(front)), 1e-6);
+  EXPECT_LT(std::min(a.Distance(front) + b.Distance(back), a.Distance(back) + b.Distance(front)),
+            1e-6);
 }
 
 TEST_P(CurveCad, RepeatedAndNearDuplicatePointsAreMerged) {
@@ -250,8 +253,8 @@ TEST_P(CurveCad, ErrorNamesTheCurve) {
   single.left = 4;
   single.right = 7;
   try {
-    write_curves_cad(fresh_folder("message" + extension()) / ("m" + extension()), {open_arc(), single},
-                     options());
+    write_curves_cad(fresh_folder("message" + extension()) / ("m" + extension()),
+                     {open_arc(), single}, options());
     FAIL() << "no exception";
   } catch (const InvalidInputError& error) {
     const std::string message = error.what();
@@ -262,7 +265,8 @@ TEST_P(CurveCad, ErrorNamesTheCurve) {
 
 TEST_P(CurveCad, UnwritableTargetsAreIoErrors) {
   const fs::path folder = fresh_folder("unwritable" + extension());
-  EXPECT_THROW(write_curves_cad(folder / "missing" / ("c" + extension()), {open_arc()}, options()), IoError);
+  EXPECT_THROW(write_curves_cad(folder / "missing" / ("c" + extension()), {open_arc()}, options()),
+               IoError);
 
   const fs::path taken = folder / ("taken" + extension());
   fs::create_directories(taken / "inner");
@@ -281,7 +285,8 @@ TEST_P(CurveCad, ReadOnlyFolderIsIoError) {
   EXPECT_EQ(entry_count(locked), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, CurveCad, ::testing::Values(CurveCadFormat::kStep, CurveCadFormat::kIges),
+INSTANTIATE_TEST_SUITE_P(Formats, CurveCad,
+                         ::testing::Values(CurveCadFormat::kStep, CurveCadFormat::kIges),
                          [](const ::testing::TestParamInfo<CurveCadFormat>& format) {
                            return format.param == CurveCadFormat::kStep ? "Step" : "Iges";
                          });

@@ -51,9 +51,9 @@ TEST(SectionLoft, BadSectionsAreRefusedByName) {
   const std::vector<std::vector<EllipticalSection>> bad = {
       {},
       {{0, 1, 1, 0}},
-      {{0, 1, 1, 0}, {0, 1, 1, 0}},     // x does not increase
+      {{0, 1, 1, 0}, {0, 1, 1, 0}},  // x does not increase
       {{5, 1, 1, 0}, {1, 1, 1, 0}},
-      {{0, 0, 1, 0}, {1, 1, 1, 0}},     // a zero half-axis
+      {{0, 0, 1, 0}, {1, 1, 1, 0}},  // a zero half-axis
       {{0, 1, -1, 0}, {1, 1, 1, 0}},
       {{0, 1, nan, 0}, {1, 1, 1, 0}},
       {{0, 1, 1, 0}, {inf, 1, 1, 0}},

@@ -2,11 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <string>
-#include <vector>
-
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <string>
+#include <vector>
 
 #include "export/export_test_support.h"
 #include "occt_part.h"
@@ -70,8 +69,9 @@ TEST(PaintingOnPart, APaintingOfAnotherPartIsRefusedByBothNames) {
   PaintedBox b;
   TriangleMesh moved = b.mesh.mesh;
   for (Vec3& p : moved.positions) p.x() += 0.5;  // same size, elsewhere
-  const std::string m = test::message_of(
-      [&] { require_painting_on_part(PaintedMesh(moved), b.mesh, "--paint other.3mf", "box.step"); });
+  const std::string m = test::message_of([&] {
+    require_painting_on_part(PaintedMesh(moved), b.mesh, "--paint other.3mf", "box.step");
+  });
   EXPECT_EQ(m.rfind("--paint other.3mf: the painting lies elsewhere than box.step", 0), 0u) << m;
   EXPECT_NE(m.find("tessellation"), std::string::npos) << m;
   // A smaller part inside this one: every point of it lies off the box's surface.
@@ -101,8 +101,8 @@ TEST(SplitPaintedPart, SameBodiesAsItsStepsTakenOneByOne) {
   options.thickness = 1.0;
   const PaintingBoundaries traced = smooth_painting_boundaries(by_hand.painting);
   ASSERT_GT(traced.corners->reverted + traced.corners->filled, 0u);
-  const BrepSplitResult expected =
-      split_part(by_hand.part, by_hand.mesh, traced.leaves, traced.curves, MaterialTable{}, options);
+  const BrepSplitResult expected = split_part(by_hand.part, by_hand.mesh, traced.leaves,
+                                              traced.curves, MaterialTable{}, options);
 
   std::vector<std::string> steps;
   options.on_step = [&](const std::string& s) { steps.push_back(s); };

@@ -6,11 +6,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "shotpaint/geometry/errors.h"
 
@@ -28,7 +27,8 @@ fs::path fresh_folder(const std::string& name) {
 }
 
 std::size_t entry_count(const fs::path& folder) {
-  return static_cast<std::size_t>(std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
+  return static_cast<std::size_t>(
+      std::distance(fs::directory_iterator(folder), fs::directory_iterator()));
 }
 
 ExportCurve circle_curve(int samples, double radius, const Vec3& center) {
@@ -190,7 +190,8 @@ TEST(CurveFiles, ObjHasOneVertexPerPointAndClosesLoops) {
     ASSERT_EQ(record.size(), curve.closed ? n + 1 : n);
     for (std::size_t i = 0; i < n; ++i) {
       EXPECT_EQ(record[i], first + static_cast<long>(i));
-      EXPECT_EQ(vertices[static_cast<std::size_t>(record[i] - 1)], curve.points[i]);  // exact round trip
+      EXPECT_EQ(vertices[static_cast<std::size_t>(record[i] - 1)],
+                curve.points[i]);  // exact round trip
     }
     if (curve.closed) {
       EXPECT_EQ(record.back(), record.front());

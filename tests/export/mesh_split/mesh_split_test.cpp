@@ -247,7 +247,6 @@ bool on_top_within(const Vec3& c, double x0, double x1, double y0 = -1, double y
   return c.z() > 3.99 && c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1;
 }
 
-
 // The message of the InvalidInputError `f` throws.
 template <class F>
 std::string error_of(F&& f) {

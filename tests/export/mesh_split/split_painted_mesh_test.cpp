@@ -60,7 +60,8 @@ TEST(SplitPaintedMesh, SameBodiesAsItsStepsTakenOneByOne) {
     EXPECT_EQ(got.split.bodies[i].name, expected.bodies[i].name);
     // CGAL numbers the vertices of its results in an order of its own that
     // changes from run to run; the bodies are the same point for point.
-    EXPECT_EQ(sorted(got.split.bodies[i].mesh.positions), sorted(expected.bodies[i].mesh.positions));
+    EXPECT_EQ(sorted(got.split.bodies[i].mesh.positions),
+              sorted(expected.bodies[i].mesh.positions));
     EXPECT_EQ(got.split.bodies[i].mesh.triangles.size(), expected.bodies[i].mesh.triangles.size());
     EXPECT_NEAR(got.split.report.bodies[i].volume, expected.report.bodies[i].volume,
                 1e-12 * expected.report.bodies[i].volume);

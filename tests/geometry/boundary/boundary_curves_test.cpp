@@ -13,10 +13,10 @@
 
 #include "geometry/paint_test_meshes.h"
 #include "shotpaint/geometry/boundary/curve_repaint.h"
+#include "shotpaint/geometry/boundary/surface_projection.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/io/mesh_io.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
-#include "shotpaint/geometry/boundary/surface_projection.h"
 
 namespace shotpaint {
 namespace {
@@ -537,7 +537,8 @@ LeafMesh with_top_filled(const PaintedMesh& painted) {
   for (std::size_t t = 0; t < leaves.mesh.triangles.size(); ++t) {
     const Tri& q = leaves.mesh.triangles[t];
     const auto& x = leaves.mesh.positions;
-    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99) leaves.materials[t] = 1;
+    if ((x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).normalized().z() > 0.99)
+      leaves.materials[t] = 1;
   }
   return leaves;
 }

@@ -10,9 +10,9 @@
 #include <utility>
 
 #include "geometry/paint_test_meshes.h"
+#include "geometry/test_meshes.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
-#include "geometry/test_meshes.h"
 
 namespace shotpaint {
 namespace {

@@ -310,7 +310,8 @@ Spread spread_of(std::vector<double> errors, double target) {
   Spread s;
   s.median = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
   s.worst = errors.back();
-  s.within = int(std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= target; }));
+  s.within =
+      int(std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= target; }));
   return s;
 }
 
@@ -319,9 +320,9 @@ TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
   const double r = 0.2;
   std::vector<double> errors;
   for (int k = 0; k < 24; ++k) {
-    const Vec3 dir = k < 4 ? Vec3(0.3 + 0.1 * k, -0.5 + 0.05 * k, 0.81 - 0.13 * k).normalized()
-                           : Vec3(std::sin(1.7 * k), std::cos(2.3 * k), std::sin(0.9 * k + 0.4))
-                                 .normalized();
+    const Vec3 dir =
+        k < 4 ? Vec3(0.3 + 0.1 * k, -0.5 + 0.05 * k, 0.81 - 0.13 * k).normalized()
+              : Vec3(std::sin(1.7 * k), std::cos(2.3 * k), std::sin(0.9 * k + 0.4)).normalized();
     const double tool = area_within(ball, dir, r, 64);
     const Painted p = paint(ball, {dab(dir, r, 1)});
     ASSERT_EQ(p.curves.size(), 1u);
@@ -335,8 +336,10 @@ TEST(CurveRepaint, DabOnASphereBecomesTheToolsRegion) {
                 100 * jagged, 100 * repainted);
   }
   const Spread s = spread_of(errors, 0.005);
-  std::printf("[ measured ] sphere dab, 24 directions: repainted area off by %.3f%% (median), %.3f%% "
-              "(worst); %d of 24 within 0.5%%\n", 100 * s.median, 100 * s.worst, s.within);
+  std::printf(
+      "[ measured ] sphere dab, 24 directions: repainted area off by %.3f%% (median), %.3f%% "
+      "(worst); %d of 24 within 0.5%%\n",
+      100 * s.median, 100 * s.worst, s.within);
   EXPECT_LE(s.median, 0.004);
   EXPECT_GE(s.within, 16);
   EXPECT_LE(s.worst, 0.02);
@@ -359,8 +362,10 @@ TEST(CurveRepaint, DabsOnAPlaneAtManyPositions) {
     errors.push_back(repainted);
   }
   const Spread s = spread_of(errors, 0.005);
-  std::printf("[ measured ] plane dab, 24 positions: repainted area off by %.3f%% (median), %.3f%% "
-              "(worst); %d of 24 within 0.5%%\n", 100 * s.median, 100 * s.worst, s.within);
+  std::printf(
+      "[ measured ] plane dab, 24 positions: repainted area off by %.3f%% (median), %.3f%% "
+      "(worst); %d of 24 within 0.5%%\n",
+      100 * s.median, 100 * s.worst, s.within);
   EXPECT_LE(s.median, 0.003);
   EXPECT_GE(s.within, 20);
   EXPECT_LE(s.worst, 0.015);
@@ -386,7 +391,8 @@ BandAreas band_areas(const TriangleMesh& cylinder, int around, double z0, double
   if (p.curves.size() != 2) return {};
   const RepaintResult result = repaint_to_curves(p.leaves, p.curves);
   expect_same_base_areas(p.leaves, result.mesh, p.base_triangles);
-  const test::EdgeCensus before = test::census(p.leaves.mesh), after = test::census(result.mesh.mesh);
+  const test::EdgeCensus before = test::census(p.leaves.mesh),
+                         after = test::census(result.mesh.mesh);
   EXPECT_EQ(after.non_manifold, 0u);
   EXPECT_EQ(after.misoriented, 0u);
   EXPECT_NEAR(after.boundary_length, before.boundary_length, 1e-9);  // the open ends, untouched
@@ -404,8 +410,9 @@ BandAreas band_areas(const TriangleMesh& cylinder, int around, double z0, double
   const double jagged = painted_area(p.leaves), repainted = painted_area(result.mesh);
   EXPECT_NEAR(repainted, between, 1e-9 * between);
   const BandAreas out{std::abs(repainted - tool) / tool, std::abs(jagged - tool) / tool};
-  std::printf("  band at z0 = %.4f: tool %.6f, jagged %.6f (%.3f%% off), repainted %.6f (%.3f%% off)\n",
-              z0, tool, jagged, 100 * out.jagged_error, repainted, 100 * out.repainted_error);
+  std::printf(
+      "  band at z0 = %.4f: tool %.6f, jagged %.6f (%.3f%% off), repainted %.6f (%.3f%% off)\n", z0,
+      tool, jagged, 100 * out.jagged_error, repainted, 100 * out.repainted_error);
   return out;
 }
 

@@ -40,7 +40,8 @@ void expect_same_leaves(const LeafMesh& a, const LeafMesh& b) {
   EXPECT_EQ(a.base_of, b.base_of);
 }
 
-void expect_same_curves(const std::vector<SmoothBoundary>& a, const std::vector<SmoothBoundary>& b) {
+void expect_same_curves(const std::vector<SmoothBoundary>& a,
+                        const std::vector<SmoothBoundary>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].points, b[i].points) << "curve " << i;

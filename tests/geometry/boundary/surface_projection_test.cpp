@@ -11,9 +11,9 @@
 #include <string>
 
 #include "geometry/expect_error.h"
+#include "geometry/test_meshes.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/primitive_distance.h"
-#include "geometry/test_meshes.h"
 
 namespace shotpaint {
 namespace {

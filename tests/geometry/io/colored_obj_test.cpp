@@ -9,8 +9,8 @@
 #include <string>
 
 #include "geometry/expect_error.h"
-#include "shotpaint/geometry/io/mesh_io.h"
 #include "geometry/test_meshes.h"
+#include "shotpaint/geometry/io/mesh_io.h"
 
 namespace shotpaint {
 namespace {
@@ -69,8 +69,9 @@ TEST(ColoredObj, GroupsFacesByMaterialWithTheirColors) {
     if (key == "f") ++faces[current];
   }
   EXPECT_EQ(library, "cube.mtl");
-  EXPECT_EQ(faces, (std::map<std::string, int>{{"m0_Base", 9}, {obj_material_name(1, materials.at(1).name), 1},
-                                                {"m3_TPE_soft_touch", 2}}));
+  EXPECT_EQ(faces, (std::map<std::string, int>{{"m0_Base", 9},
+                                               {obj_material_name(1, materials.at(1).name), 1},
+                                               {"m3_TPE_soft_touch", 2}}));
   std::map<std::string, std::array<double, 3>> kd;
   std::istringstream mtl(read_all(folder / "cube.mtl"));
   for (std::string line; std::getline(mtl, line);) {

@@ -152,9 +152,10 @@ TEST(MaterialsJson, WritingBeyondTheLastMaterialIsRefusedAndWritesNothing) {
   std::filesystem::remove(path);
   EXPECT_THROW(write_materials_json(path, MaterialTable{}, kMaterialCount), InvalidInputError);
   EXPECT_FALSE(std::filesystem::exists(path));
-  EXPECT_THROW(write_materials_json(std::filesystem::path(SHOTPAINT_TEST_TMP) / "no_such_dir" / "m.json",
-                                    MaterialTable{}, 2),
-               IoError);
+  EXPECT_THROW(
+      write_materials_json(std::filesystem::path(SHOTPAINT_TEST_TMP) / "no_such_dir" / "m.json",
+                           MaterialTable{}, 2),
+      IoError);
 }
 
 }  // namespace

@@ -82,8 +82,8 @@ TEST(MmuSegmentation, SpecialSideAndNestingAreEncoded) {
 }
 
 TEST(MmuSegmentation, MaterialsMapToToolsThroughStates) {
-  EXPECT_EQ(prusa_state_of(0), 0);   // the object's extruder, T0
-  EXPECT_EQ(prusa_state_of(1), 2);   // extruder 2, T1
+  EXPECT_EQ(prusa_state_of(0), 0);  // the object's extruder, T0
+  EXPECT_EQ(prusa_state_of(1), 2);  // extruder 2, T1
   EXPECT_EQ(prusa_state_of(14), 15);
   EXPECT_THROW(prusa_state_of(15), InvalidInputError);
   EXPECT_EQ(material_of_prusa_state(1), 0);  // extruder 1 is the base's extruder
@@ -125,7 +125,8 @@ TEST(MmuSegmentation, DecodeRejectsTruncatedAndBadText) {
     }
     return "no error";
   };
-  for (const char* bad : {"1", "01", "C", "3", "4a", "80c1", "4G", " 4", "FC", "00D", "44", "0401"}) {
+  for (const char* bad :
+       {"1", "01", "C", "3", "4a", "80c1", "4G", " 4", "FC", "00D", "44", "0401"}) {
     SCOPED_TRACE(bad);
     EXPECT_THROW(decode_paint_tree(bad, 7), ParseError);
     EXPECT_NE(where_of(bad).find("triangle 7"), std::string::npos) << where_of(bad);
@@ -240,7 +241,8 @@ int check_probes(const SubdivisionForest& forest, double straddle_edge, Expected
       const auto corners = forest.corners(leaf);
       const Vec3 centroid = (corners[0] + corners[1] + corners[2]) / 3.0;
       bool whole = true;
-      for (const Vec3& q : corners) whole &= expected(q + 1e-6 * (centroid - q)) == expected(centroid);
+      for (const Vec3& q : corners)
+        whole &= expected(q + 1e-6 * (centroid - q)) == expected(centroid);
       if (whole) {
         EXPECT_EQ(forest.node(leaf).material, expected(centroid)) << p.transpose();
         ++checked;
@@ -263,9 +265,10 @@ TEST(MmuSegmentation, PrusaSlicerFourWaySplitIsResampled) {
     if (p.y() >= 2) return 3;
     return p.x() + p.y() < 2 ? 1 : 0;
   };
-  for (const auto& [p, state] : std::vector<std::pair<Vec3, Material>>{
-           {Vec3(0.5, 0.5, 0), 1}, {Vec3(3.2, 0.3, 0), 2}, {Vec3(0.3, 3.2, 0), 3},
-           {Vec3(1.4, 1.4, 0), 0}}) {
+  for (const auto& [p, state] : std::vector<std::pair<Vec3, Material>>{{Vec3(0.5, 0.5, 0), 1},
+                                                                       {Vec3(3.2, 0.3, 0), 2},
+                                                                       {Vec3(0.3, 3.2, 0), 3},
+                                                                       {Vec3(1.4, 1.4, 0), 0}}) {
     EXPECT_EQ(forest.node(forest.locate_leaf(0, p)).material, state) << p.transpose();
   }
   // Bisecting this triangle three times draws the lines x = 2, y = 2 and

@@ -9,10 +9,10 @@
 #include <random>
 #include <sstream>
 
-#include "shotpaint/geometry/io/colored_ply.h"
-#include "shotpaint/geometry/errors.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "geometry/test_meshes.h"
+#include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/io/colored_ply.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 namespace {
@@ -26,8 +26,9 @@ fs::path scratch(const std::string& name) { return fs::path(SHOTPAINT_TEST_TMP) 
 // of the second only triangle 14 is painted, with the last material that has
 // a PrusaSlicer state (14, state 15).
 SubdivisionForest painted_cube() {
-  SubdivisionForest forest(test::concatenate(test::make_cube(Vec3(0.1, -2.0 / 3.0, 1e-3), 10.0 / 3.0),
-                                             test::make_cube(Vec3(7.0, 1.0 / 7.0, 0.0), 2.2)));
+  SubdivisionForest forest(
+      test::concatenate(test::make_cube(Vec3(0.1, -2.0 / 3.0, 1e-3), 10.0 / 3.0),
+                        test::make_cube(Vec3(7.0, 1.0 / 7.0, 0.0), 2.2)));
   std::mt19937 rng(11);
   for (int round = 0; round < 30; ++round) {
     std::vector<NodeId> leaves;
@@ -35,7 +36,8 @@ SubdivisionForest painted_cube() {
     forest.refine_leaf(leaves[rng() % leaves.size()]);
   }
   for (NodeId root = 0; root < 6; ++root) {
-    forest.for_each_leaf(root, [&](NodeId l) { forest.set_material(l, static_cast<Material>(rng() % 5)); });
+    forest.for_each_leaf(
+        root, [&](NodeId l) { forest.set_material(l, static_cast<Material>(rng() % 5)); });
   }
   forest.set_material(14, 14);
   return forest;
@@ -53,7 +55,8 @@ void expect_same_leaves(const SubdivisionForest& a, const SubdivisionForest& b) 
 }
 
 // A ZIP with the given entries, written with libzip directly.
-void write_zip(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& entries) {
+void write_zip(const fs::path& path,
+               const std::vector<std::pair<std::string, std::string>>& entries) {
   int code = 0;
   zip_t* zip = zip_open(path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &code);
   ASSERT_NE(zip, nullptr);
@@ -83,8 +86,10 @@ std::string read_entry(const fs::path& path, const std::string& name) {
 }
 
 const std::string kContentTypes =
-    "<?xml version=\"1.0\"?><Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">"
-    "<Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>"
+    "<?xml version=\"1.0\"?><Types "
+    "xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">"
+    "<Default Extension=\"model\" "
+    "ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>"
     "</Types>";
 
 // A 3MF package holding `model` as its default model part.
@@ -96,9 +101,11 @@ fs::path package(const std::string& name, const std::string& model) {
 
 std::string model_with(const std::string& resources, const std::string& build) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-         "<model unit=\"millimeter\" xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\"\n"
+         "<model unit=\"millimeter\" "
+         "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\"\n"
          "       xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\">\n"
-         "<resources>\n" + resources + "</resources>\n<build>" + build + "</build>\n</model>\n";
+         "<resources>\n" +
+         resources + "</resources>\n<build>" + build + "</build>\n</model>\n";
 }
 
 // A right triangle in z = 0 plus a second one sharing its hypotenuse.
@@ -158,16 +165,21 @@ TEST(Painted3mf, WritesPrusaSlicerAttributesAndCoreMaterials) {
   // PrusaSlicer's expat rejects a second XML declaration.
   EXPECT_EQ(model.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<model ", 0), 0u);
   EXPECT_EQ(model.find("<?xml", 1), std::string::npos);
-  EXPECT_NE(model.find("xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\""), std::string::npos);
-  EXPECT_NE(model.find("<metadata name=\"slic3rpe:MmPaintingVersion\">1</metadata>"), std::string::npos);
+  EXPECT_NE(model.find("xmlns:slic3rpe=\"http://schemas.slic3r.org/3mf/2017/06\""),
+            std::string::npos);
+  EXPECT_NE(model.find("<metadata name=\"slic3rpe:MmPaintingVersion\">1</metadata>"),
+            std::string::npos);
   EXPECT_NE(model.find("slic3rpe:mmu_segmentation=\"" + mmu_segmentation_of(forest, 2) + "\""),
             std::string::npos);
   // Material 1 prints with extruder 2: state 2.
   EXPECT_NE(model.find("pid=\"1\" p1=\"1\" slic3rpe:mmu_segmentation=\"8\""), std::string::npos);
   std::size_t bases = 0;
-  for (std::size_t at = model.find("<base "); at != std::string::npos; at = model.find("<base ", at + 1)) ++bases;
+  for (std::size_t at = model.find("<base "); at != std::string::npos;
+       at = model.find("<base ", at + 1))
+    ++bases;
   EXPECT_EQ(bases, 16u);
-  EXPECT_NE(read_entry(path, "_rels/.rels").find("Target=\"/3D/3dmodel.model\""), std::string::npos);
+  EXPECT_NE(read_entry(path, "_rels/.rels").find("Target=\"/3D/3dmodel.model\""),
+            std::string::npos);
   EXPECT_NE(read_entry(path, "[Content_Types].xml").find("Extension=\"model\""), std::string::npos);
 }
 
@@ -196,11 +208,11 @@ TEST(Painted3mf, BuildItemsComponentsAndTransformsAreApplied) {
       "<component objectid=\"1\"/>"
       "<component objectid=\"1\" transform=\"1 0 0 0 1 0 0 0 1 0 0 5\"/>"
       "</components></object>\n";
-  const fs::path path = package(
-      "components.3mf",
-      model_with(kSquareObject + components,
-                 "<item objectid=\"2\" transform=\"0 1 0 -1 0 0 0 0 1 10 20 30\"/>"
-                 "<item objectid=\"1\" transform=\"+1 0 0 0 1 0 0 0 1 100 0 0\"/>"));
+  const fs::path path =
+      package("components.3mf",
+              model_with(kSquareObject + components,
+                         "<item objectid=\"2\" transform=\"0 1 0 -1 0 0 0 0 1 10 20 30\"/>"
+                         "<item objectid=\"1\" transform=\"+1 0 0 0 1 0 0 0 1 100 0 0\"/>"));
   const Painted3mf read = read_painted_3mf(path);
   ASSERT_EQ(read.base.positions.size(), 12u);
   ASSERT_EQ(read.base.triangles.size(), 6u);
@@ -268,9 +280,11 @@ TEST(Painted3mf, BrokenFilesGiveOneClearError) {
   bad_number.replace(bad_number.find("x=\"4\""), 5, "x=\"4,5\"");
   expect_parse_error(package("comma.3mf", bad_number), {"vertex 1", "not a number"});
 
-  expect_parse_error(package("empty.3mf", model_with("<object id=\"1\"><mesh><vertices/><triangles/></mesh></object>",
-                                                     "<item objectid=\"1\"/>")),
-                     {"no triangles"});
+  expect_parse_error(
+      package("empty.3mf",
+              model_with("<object id=\"1\"><mesh><vertices/><triangles/></mesh></object>",
+                         "<item objectid=\"1\"/>")),
+      {"no triangles"});
   expect_parse_error(package("no-build.3mf", model_with(kSquareObject, "")), {"no <build> items"});
   expect_parse_error(package("bad-ref.3mf", model_with(kSquareObject, "<item objectid=\"7\"/>")),
                      {"no object with id 7"});
@@ -284,7 +298,8 @@ TEST(Painted3mf, BrokenFilesGiveOneClearError) {
 
 TEST(Painted3mf, FailedWriteLeavesNothingBehind) {
   const SubdivisionForest forest = painted_cube();
-  EXPECT_THROW(write_painted_3mf(scratch("no-such-folder/x.3mf"), forest, MaterialTable()), IoError);
+  EXPECT_THROW(write_painted_3mf(scratch("no-such-folder/x.3mf"), forest, MaterialTable()),
+               IoError);
   SubdivisionForest beyond(test::make_cube());
   beyond.set_material(0, 20);
   const fs::path path = scratch("beyond.3mf");

@@ -84,9 +84,10 @@ TEST(StrokeFileRead, ExtremeForceDirectionsStillNormalise) {
 }
 
 TEST(StrokeFileRead, HapticSessionFieldsAreAccepted) {
-  const auto path = write_text("session.jsonl",
-                               R"({"stroke": 3, "t": 0.25, "p": [1, 2, 3], "r": 0.5, "m": 2, "f": [0, 0, 1.5], "b": 1})"
-                               "\n");
+  const auto path = write_text(
+      "session.jsonl",
+      R"({"stroke": 3, "t": 0.25, "p": [1, 2, 3], "r": 0.5, "m": 2, "f": [0, 0, 1.5], "b": 1})"
+      "\n");
   const std::vector<Stroke> strokes = read_strokes_jsonl(path);
   ASSERT_EQ(strokes.size(), 1u);
   ASSERT_EQ(strokes[0].samples.size(), 1u);
@@ -190,8 +191,8 @@ INSTANTIATE_TEST_SUITE_P(
                 with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "q": 2})", 2), 2,
                 "unknown field \"q\""},
         BadLine{"session_force_short",
-                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "f": [0, 1]})", 2), 2,
-                "\"f\" must be a list of 3 numbers"},
+                with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "f": [0, 1]})", 2),
+                2, "\"f\" must be a list of 3 numbers"},
         BadLine{"session_buttons_negative",
                 with_bad_line(R"({"stroke": 0, "p": [0, 0, 0], "r": 1, "m": 1, "b": -1})", 3), 3,
                 "buttons \"b\""},

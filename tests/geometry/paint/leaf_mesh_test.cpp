@@ -19,7 +19,8 @@ TEST(LeafMesh, UnpaintedForestIsItsBaseMesh) {
     EXPECT_EQ(leaves.base_of[t], t);
     EXPECT_EQ(leaves.materials[t], 0);
     for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(leaves.mesh.positions[leaves.mesh.triangles[t][k]], base.positions[base.triangles[t][k]]);
+      EXPECT_EQ(leaves.mesh.positions[leaves.mesh.triangles[t][k]],
+                base.positions[base.triangles[t][k]]);
     }
   }
 }

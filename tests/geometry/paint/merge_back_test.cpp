@@ -55,7 +55,9 @@ TEST(MergeBack, MergingNeverChangesThePainting) {
   auto painted_area = [&] {
     double a = 0;
     for (NodeId root = 0; root < forest.base_triangle_count(); ++root)
-      forest.for_each_leaf(root, [&](NodeId l) { if (forest.node(l).material == 1) a += forest.area(l); });
+      forest.for_each_leaf(root, [&](NodeId l) {
+        if (forest.node(l).material == 1) a += forest.area(l);
+      });
     return a;
   };
   const double before = painted_area();

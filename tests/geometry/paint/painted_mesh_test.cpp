@@ -82,7 +82,8 @@ TEST(PaintedMesh, RejectsBadSamplesWithoutChangingAnything) {
   EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(Vec3(2, std::nan(""), 0), 1.0, 1)}}),
                InvalidInputError);
   // A bad sample in the middle of a stroke takes back the samples before it.
-  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, 0.5, 1), sample_at(p, -0.5, 1)}}), InvalidInputError);
+  EXPECT_THROW(mesh.paint_stroke(Stroke{0, {sample_at(p, 0.5, 1), sample_at(p, -0.5, 1)}}),
+               InvalidInputError);
   EXPECT_TRUE(mesh.forest() == before);
   EXPECT_EQ(mesh.history().undo_count(), 0u);
   EXPECT_EQ(mesh.history().redo_count(), 0u);  // nor can a failed stroke be redone
@@ -102,7 +103,8 @@ TEST(PaintedMesh, MemoryFollowsDetailNotHistory) {
   PaintedMesh mesh(test::flat_grid(8, 8.0));
   mesh.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   const std::size_t after_first = mesh.forest().leaf_count();
-  for (int i = 1; i < 50; ++i) mesh.paint_stroke(Stroke{i, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
+  for (int i = 1; i < 50; ++i)
+    mesh.paint_stroke(Stroke{i, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1 + i % 2)}});
   mesh.paint_stroke(Stroke{99, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   EXPECT_EQ(mesh.forest().leaf_count(), after_first);
 }
@@ -178,7 +180,8 @@ TEST(PaintedMesh, AnEditRunAsAStepIsUndoneAsOne) {
   mesh.paint_stroke(Stroke{0, {sample_at(Vec3(4.1, 3.9, 0), 0.8, 1)}});
   const SubdivisionForest painted = mesh.forest();
   CornerFilterResult r;
-  const bool changed = mesh.edit_as_step([&](SubdivisionForest& f) { r = filter_sharp_corners(f); });
+  const bool changed =
+      mesh.edit_as_step([&](SubdivisionForest& f) { r = filter_sharp_corners(f); });
   ASSERT_TRUE(changed);
   ASSERT_GT(r.reverted + r.filled, 0u);
   EXPECT_EQ(mesh.history().undo_count(), 2u);

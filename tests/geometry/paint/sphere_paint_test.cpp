@@ -43,7 +43,8 @@ TEST(SpherePaint, ConnectivityRuleDoesNotJumpAGap) {
   TriangleMesh second = test::flat_grid(4, 4.0);
   const auto offset = static_cast<std::uint32_t>(sheets.positions.size());
   for (Vec3 p : second.positions) sheets.positions.push_back(p + Vec3(4.3, 0, 0));  // gap 0.3
-  for (Tri t : second.triangles) sheets.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  for (Tri t : second.triangles)
+    sheets.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   PaintedMesh mesh(sheets);
   const double r = 1.0;
   mesh.paint_stroke(dab(Vec3(3.9, 2.0, 0.0), r, 3));

@@ -63,9 +63,9 @@ TEST(SubdivisionForest, RandomRefinementKeepsClosedMeshClosedAndAnglesBounded) {
   SubdivisionForest forest(base);
   double base_min_angle = 180.0;
   for (const Tri& t : base.triangles) {
-    base_min_angle = std::min(base_min_angle, test::min_angle_deg(base.positions[t[0]],
-                                                                  base.positions[t[1]],
-                                                                  base.positions[t[2]]));
+    base_min_angle = std::min(
+        base_min_angle,
+        test::min_angle_deg(base.positions[t[0]], base.positions[t[1]], base.positions[t[2]]));
   }
   std::mt19937 rng(7);
   for (int step = 0; step < 3000; ++step) {
@@ -121,7 +121,7 @@ TEST(SubdivisionForest, EditsInvertExactly) {
 
 TEST(SubdivisionForest, MergeNeedsUniformLeafChildrenOnBothSides) {
   SubdivisionForest forest(flat_grid(1, 1.0));  // two triangles sharing the diagonal
-  ASSERT_TRUE(forest.refine_leaf(0));          // the diagonal is longest: both split
+  ASSERT_TRUE(forest.refine_leaf(0));           // the diagonal is longest: both split
   ASSERT_FALSE(forest.node(1).is_leaf());
   const NodeId child = forest.node(1).first_child;
   forest.set_material(child, 2);
@@ -227,8 +227,9 @@ TEST(SubdivisionForest, LocateLeafFindsTheLeafContainingThePoint) {
     ASSERT_TRUE(forest.node(leaf).is_leaf());
     const auto l = forest.corners(leaf);
     // p lies in the leaf: its three sub-areas add up to the leaf's area.
-    const double parts = 0.5 * ((l[1] - p).cross(l[2] - p).norm() + (l[2] - p).cross(l[0] - p).norm() +
-                                (l[0] - p).cross(l[1] - p).norm());
+    const double parts =
+        0.5 * ((l[1] - p).cross(l[2] - p).norm() + (l[2] - p).cross(l[0] - p).norm() +
+               (l[0] - p).cross(l[1] - p).norm());
     EXPECT_NEAR(parts, forest.area(leaf), 1e-9);
   }
 }

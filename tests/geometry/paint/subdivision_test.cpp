@@ -49,7 +49,8 @@ TEST(Subdivision, DabInsideAHugeTriangleStaysLocal) {
     const Vec3 centre = (tri.positions[0] + tri.positions[1] + tri.positions[2]) / 3.0;
     const Capsule influence{centre, centre, 3.0 * r_tool};
     const auto roots = all_roots(forest);
-    added.push_back(refine_region(forest, influence, roots, {0.1 * r_tool, std::nullopt}).leaves_added);
+    added.push_back(
+        refine_region(forest, influence, roots, {0.1 * r_tool, std::nullopt}).leaves_added);
     std::vector<NodeId> inside;
     collect_leaves(forest, influence, roots, inside);
     for (NodeId leaf : inside) ASSERT_LT(forest.longest_edge_length(leaf), 0.1 * r_tool);

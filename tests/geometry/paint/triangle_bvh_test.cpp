@@ -24,13 +24,15 @@ TEST(TriangleBvh, ClosestPointMatchesBruteForce) {
     double best = 1e300;
     for (const Tri& t : mesh.triangles) {
       best = std::min(best, closest_point_on_triangle(p, mesh.positions[t[0]], mesh.positions[t[1]],
-                                                      mesh.positions[t[2]]).distance_squared);
+                                                      mesh.positions[t[2]])
+                                .distance_squared);
     }
     const SurfaceHit hit = bvh.closest_point(p);
     ASSERT_TRUE(hit.found());
     EXPECT_NEAR(hit.distance, std::sqrt(best), 1e-12);
     const Tri& t = mesh.triangles[hit.triangle];
-    const Vec3 q = hit.barycentric[0] * mesh.positions[t[0]] + hit.barycentric[1] * mesh.positions[t[1]] +
+    const Vec3 q = hit.barycentric[0] * mesh.positions[t[0]] +
+                   hit.barycentric[1] * mesh.positions[t[1]] +
                    hit.barycentric[2] * mesh.positions[t[2]];
     EXPECT_LT((q - hit.point).norm(), 1e-12);
   }
@@ -53,7 +55,8 @@ TEST(TriangleBvh, OrientedBoundsFindTheSameClosestPoints) {
   const auto base = static_cast<std::uint32_t>(sheets.positions.size());
   TriangleMesh upper = test::flat_grid(24, 1.0);
   for (Vec3& p : upper.positions) sheets.positions.push_back(p + Vec3(0.013, 0.0, 1e-3));
-  for (const Tri& t : upper.triangles) sheets.triangles.push_back({t[0] + base, t[2] + base, t[1] + base});
+  for (const Tri& t : upper.triangles)
+    sheets.triangles.push_back({t[0] + base, t[2] + base, t[1] + base});
   for (const TriangleMesh& mesh : {turned(test::sphere(4)), turned(sheets)}) {
     const TriangleBvh aligned(mesh);
     const TriangleBvh oriented(mesh, BvhOptions{true});
@@ -89,9 +92,9 @@ std::size_t tested_above_grid(int n, double height, bool oriented) {
                           .normalized();
   const Vec3 centre = 0.5 * (mesh.positions.front() + mesh.positions.back());
   BvhQueryStats stats;
-  const SurfaceHit hit = bvh.closest_point(centre + 0.013 * (mesh.positions[1] - mesh.positions[0]) +
-                                               height * normal,
-                                           std::numeric_limits<double>::infinity(), &stats);
+  const SurfaceHit hit =
+      bvh.closest_point(centre + 0.013 * (mesh.positions[1] - mesh.positions[0]) + height * normal,
+                        std::numeric_limits<double>::infinity(), &stats);
   EXPECT_NEAR(hit.distance, height, 1e-12);
   return stats.triangles_tested;
 }
@@ -132,8 +135,8 @@ TEST(TriangleBvh, OverlapQueryFindsEveryTriangleWhoseBoxOverlaps) {
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     Box3 b;
     for (std::uint32_t v : mesh.triangles[t]) b.extend(mesh.positions[v]);
-    const bool overlaps = (b.min.array() <= query.max.array()).all() &&
-                          (query.min.array() <= b.max.array()).all();
+    const bool overlaps =
+        (b.min.array() <= query.max.array()).all() && (query.min.array() <= b.max.array()).all();
     if (overlaps) {
       ++expected;
       EXPECT_TRUE(std::binary_search(found.begin(), found.end(), t)) << t;

@@ -52,8 +52,8 @@ struct Capsule {
   // use it: a few extra nodes visited cost less than exact tests on all.
   bool may_meet_triangle(const Vec3& a, const Vec3& b, const Vec3& c) const {
     const Vec3 g = (a + b + c) / 3.0;
-    const double spread = std::sqrt(
-        std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
+    const double spread =
+        std::sqrt(std::max({(a - g).squaredNorm(), (b - g).squaredNorm(), (c - g).squaredNorm()}));
     const double reach = radius + spread;
     return point_segment_distance_squared(g, start, end) <= reach * reach;
   }

@@ -12,8 +12,8 @@ namespace shotpaint {
 using Vec3 = Eigen::Vector3d;
 using Tri = std::array<std::uint32_t, 3>;
 
-using NodeId = std::uint32_t;    // a node of the bisection forest
-using VertexId = std::uint32_t;  // a vertex of the bisection forest
+using NodeId = std::uint32_t;                        // a node of the bisection forest
+using VertexId = std::uint32_t;                      // a vertex of the bisection forest
 inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;  // no node (a border, no parent)
 
 // A material id. 0 is the base material (painting with it erases); the

@@ -18,20 +18,20 @@ class DeviceError : public Error {
 };
 
 struct DeviceCapabilities {
-  std::string name;                  // "simulated", "Novint Falcon", ...
-  bool force_output = true;          // false for input-only devices (SpaceMouse)
-  double max_force_n = 0.0;          // forces are clamped to this before exchange()
+  std::string name;          // "simulated", "Novint Falcon", ...
+  bool force_output = true;  // false for input-only devices (SpaceMouse)
+  double max_force_n = 0.0;  // forces are clamped to this before exchange()
   double max_stiffness_n_per_m = 0.0;
   double max_damping_ns_per_m = 0.0;
-  double workspace_radius_m = 0.0;   // reach from the workspace centre
+  double workspace_radius_m = 0.0;  // reach from the workspace centre
   int buttons = 0;
 };
 
 struct DeviceState {
-  Vec3 position_m = Vec3::Zero();    // device frame, metres, workspace centre at 0
+  Vec3 position_m = Vec3::Zero();  // device frame, metres, workspace centre at 0
   Vec3 velocity_m_s = Vec3::Zero();
-  std::uint32_t buttons = 0;         // bit k: button k held
-  bool ready = true;                 // homed / calibrated; no force is sent before
+  std::uint32_t buttons = 0;  // bit k: button k held
+  bool ready = true;          // homed / calibrated; no force is sent before
 };
 
 class HapticDevice {

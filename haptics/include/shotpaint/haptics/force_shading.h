@@ -109,13 +109,13 @@ class ShadedNormals {
   // lies wholly inside the tool sphere.
   struct Moments {
     Vec3 origin = Vec3::Zero();
-    Vec3 s0 = Vec3::Zero();                  // sum n
+    Vec3 s0 = Vec3::Zero();                        // sum n
     Eigen::Matrix3d s1 = Eigen::Matrix3d::Zero();  // sum n y^T
-    Vec3 s2 = Vec3::Zero();                  // sum n |y|^2
+    Vec3 s2 = Vec3::Zero();                        // sum n |y|^2
     std::array<Eigen::Matrix3d, 3> m{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
                                      Eigen::Matrix3d::Zero()};  // sum n_i y y^T
-    Eigen::Matrix3d s3 = Eigen::Matrix3d::Zero();  // sum n |y|^2 y^T
-    Vec3 s4 = Vec3::Zero();                  // sum n |y|^4
+    Eigen::Matrix3d s3 = Eigen::Matrix3d::Zero();               // sum n |y|^2 y^T
+    Vec3 s4 = Vec3::Zero();                                     // sum n |y|^4
   };
   void build_corner_normals();
   // Inner nodes of kMomentsFrom vertices or more get their subtree's moments.

@@ -22,13 +22,13 @@ namespace shotpaint::haptics {
 // One tick's outcome, for the display and the paint loop.
 struct ContactEvent {
   std::uint64_t tick = 0;
-  double t_s = 0.0;                // since the loop started
-  std::int64_t clock_ns = 0;       // CLOCK_MONOTONIC when the tick woke (for latencies)
-  Vec3 device_m = Vec3::Zero();    // device frame
-  Vec3 force_n = Vec3::Zero();     // sent, device frame, after clamping
-  Vec3 tool = Vec3::Zero();        // model frame: the proxy, on the surface when in contact
+  double t_s = 0.0;                  // since the loop started
+  std::int64_t clock_ns = 0;         // CLOCK_MONOTONIC when the tick woke (for latencies)
+  Vec3 device_m = Vec3::Zero();      // device frame
+  Vec3 force_n = Vec3::Zero();       // sent, device frame, after clamping
+  Vec3 tool = Vec3::Zero();          // model frame: the proxy, on the surface when in contact
   Vec3 device_model = Vec3::Zero();  // the device point in the model frame
-  Vec3 normal = Vec3::Zero();      // contact normal used (model frame), zero out of contact
+  Vec3 normal = Vec3::Zero();        // contact normal used (model frame), zero out of contact
   std::uint32_t triangle = 0xFFFFFFFFu;
   std::uint32_t buttons = 0;
   bool contact = false;
@@ -60,9 +60,9 @@ struct LoopReport {
   Percentiles period_error_us;       // how late each tick woke
   Percentiles step_compute_us;       // exchange + force computation
   bool realtime = false;
-  std::string realtime_note;         // why not, when not
-  std::string stop_reason;           // "duration reached", "stopped", or the fault
-  bool faulted = false;              // device lost or watchdog: the user must be told
+  std::string realtime_note;  // why not, when not
+  std::string stop_reason;    // "duration reached", "stopped", or the fault
+  bool faulted = false;       // device lost or watchdog: the user must be told
 };
 
 class HapticLoop {

@@ -111,9 +111,9 @@ class OpenHapticsDevice : public HapticDevice {
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint32_t> error_code_{0};  // first error a servo frame saw
   std::atomic<int> error_internal_{0};
-  std::atomic<int> calibration_{0};           // OpenHapticsCalibration
-  std::atomic<bool> zero_force_{false};       // closing: frames send zero
-  std::string failure_;  // exchange() failed: it throws this again
+  std::atomic<int> calibration_{0};      // OpenHapticsCalibration
+  std::atomic<bool> zero_force_{false};  // closing: frames send zero
+  std::string failure_;                  // exchange() failed: it throws this again
   bool closed_ = false;
 };
 

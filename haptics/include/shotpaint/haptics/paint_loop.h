@@ -15,7 +15,7 @@
 namespace shotpaint::haptics {
 
 struct PaintLoopOptions {
-  double radius = 1.0;           // of the sphere tool, model units
+  double radius = 1.0;  // of the sphere tool, model units
   Material material = 1;
   // A new sample once the contact has moved this fraction of the radius
   // from the last one painted (denser samples paint the same, slower).

@@ -13,6 +13,7 @@ namespace shotpaint::haptics {
 
 // Written atomically. Throws InvalidInputError for a sample the stroke
 // reader would refuse, IoError when the file cannot be written.
-void write_session_jsonl(const std::filesystem::path& path, const std::vector<PaintedSample>& samples);
+void write_session_jsonl(const std::filesystem::path& path,
+                         const std::vector<PaintedSample>& samples);
 
 }  // namespace shotpaint::haptics

@@ -12,7 +12,8 @@ namespace shotpaint::haptics {
 
 template <class T, std::size_t Capacity>
 class SpscRing {
-  static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0, "Capacity must be a power of two");
+  static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0,
+                "Capacity must be a power of two");
 
  public:
   // Producer only. False (and the item dropped) when the ring is full.

@@ -34,6 +34,7 @@ std::vector<Waypoint> stroke_across_top(const TriangleBvh& surface, const Worksp
 // The recorded strokes' samples in time, pressed; a lift between strokes.
 // Times start at approach_s. Throws InvalidInputError for an empty session.
 std::vector<Waypoint> replay_path(const std::vector<Stroke>& strokes, const TriangleBvh& surface,
-                                  const WorkspaceMapping& mapping, const StylusPathOptions& options = {});
+                                  const WorkspaceMapping& mapping,
+                                  const StylusPathOptions& options = {});
 
 }  // namespace shotpaint::haptics

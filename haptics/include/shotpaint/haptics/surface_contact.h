@@ -18,7 +18,8 @@ class SurfaceContact : public TickModel {
 
   Vec3 tick(const DeviceState& state, double dt_s, ContactEvent& event) override {
     const Vec3 point = mapping_.to_model(state.position_m);
-    const ProxyResult r = renderer_.step(point, mapping_.velocity_to_model(state.velocity_m_s), dt_s);
+    const ProxyResult r =
+        renderer_.step(point, mapping_.velocity_to_model(state.velocity_m_s), dt_s);
     event.device_model = point;
     event.contact = r.contact;
     event.tool = r.contact ? r.surface_point : r.proxy;

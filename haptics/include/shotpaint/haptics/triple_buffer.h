@@ -16,8 +16,8 @@ class TripleBuffer {
   void write(const T& value) {
     buffers_[back_] = value;
     // Swap the back buffer with the middle one and mark the middle fresh.
-    const std::uint8_t old = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh),
-                                              std::memory_order_acq_rel);
+    const std::uint8_t old =
+        middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = old & kIndex;
   }
   // Reader only: the newest value published (a default T before any).
@@ -36,9 +36,9 @@ class TripleBuffer {
   static constexpr std::uint8_t kIndex = 0x3;
   static constexpr std::uint8_t kFresh = 0x4;
   std::array<T, 3> buffers_{};
-  std::uint8_t back_ = 0;                 // the writer's
-  std::atomic<std::uint8_t> middle_{1};   // shared: index and fresh bit
-  std::uint8_t front_ = 2;                // the reader's
+  std::uint8_t back_ = 0;                // the writer's
+  std::atomic<std::uint8_t> middle_{1};  // shared: index and fresh bit
+  std::uint8_t front_ = 2;               // the reader's
 };
 
 }  // namespace shotpaint::haptics

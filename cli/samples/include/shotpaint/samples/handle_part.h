@@ -14,7 +14,7 @@ struct HandlePartOptions {
   double length_mm = 120.0;
   double width_mm = 24.0;
   double height_mm = 16.0;
-  int segments_along = 6;   // few segments: large triangles
+  int segments_along = 6;  // few segments: large triangles
   int segments_around = 8;
 };
 

@@ -30,8 +30,8 @@ struct PaintingBoundaryOptions {
 };
 
 struct PaintingBoundaries {
-  LeafMesh leaves;                        // the painting's leaves, after the corner filter
-  std::vector<SmoothBoundary> curves;     // their boundaries (smooth_boundaries)
+  LeafMesh leaves;                            // the painting's leaves, after the corner filter
+  std::vector<SmoothBoundary> curves;         // their boundaries (smooth_boundaries)
   std::optional<CornerFilterResult> corners;  // what the filter changed; empty when it was off
   std::optional<SubdivisionForest> filtered;  // with keep_filtered and the filter on
 };

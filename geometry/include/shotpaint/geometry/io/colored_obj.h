@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "shotpaint/geometry/paint/leaf_mesh.h"
 #include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 

@@ -17,7 +17,7 @@ namespace shotpaint {
 struct PaintTreeNode {
   std::uint8_t split_sides = 0;  // 0 leaf, 1..3
   std::uint8_t special_side = 0;
-  Material state = 0;            // leaves only
+  Material state = 0;  // leaves only
 };
 using PaintTree = std::vector<PaintTreeNode>;
 

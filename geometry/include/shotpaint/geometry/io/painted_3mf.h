@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/io/mmu_segmentation.h"
+#include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/paint/subdivision_forest.h"
 #include "shotpaint/geometry/triangle_mesh.h"
 

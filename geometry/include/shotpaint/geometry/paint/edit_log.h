@@ -22,8 +22,8 @@ struct ForestEdit {
   std::uint8_t split_vertex = 0;  // kBisect/kMerge: split_vertex of `first`
   Material old_material = 0;      // kSetMaterial
   Material new_material = 0;      // kSetMaterial
-  NodeId first = kNone;           // kBisect/kMerge: the node whose edge is split; kSetMaterial: leaf
-  NodeId second = kNone;          // kBisect/kMerge: the node across that edge, or kNone
+  NodeId first = kNone;   // kBisect/kMerge: the node whose edge is split; kSetMaterial: leaf
+  NodeId second = kNone;  // kBisect/kMerge: the node across that edge, or kNone
 };
 
 class EditLog {
@@ -68,10 +68,24 @@ class EditLog {
     const_iterator(const EditLog* log, std::size_t i) : log_(log), i_(i) {}
     reference operator*() const { return (*log_)[i_]; }
     pointer operator->() const { return &(*log_)[i_]; }
-    const_iterator& operator++() { ++i_; return *this; }
-    const_iterator operator++(int) { const_iterator t = *this; ++i_; return t; }
-    const_iterator& operator--() { --i_; return *this; }
-    const_iterator operator--(int) { const_iterator t = *this; --i_; return t; }
+    const_iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    const_iterator operator++(int) {
+      const_iterator t = *this;
+      ++i_;
+      return t;
+    }
+    const_iterator& operator--() {
+      --i_;
+      return *this;
+    }
+    const_iterator operator--(int) {
+      const_iterator t = *this;
+      --i_;
+      return t;
+    }
     bool operator==(const const_iterator& o) const { return i_ == o.i_; }
 
    private:

@@ -12,8 +12,8 @@ namespace shotpaint {
 
 struct LeafMesh {
   TriangleMesh mesh;
-  std::vector<Material> materials;        // one per triangle
-  std::vector<std::uint32_t> base_of;     // one per triangle: index of its base triangle
+  std::vector<Material> materials;     // one per triangle
+  std::vector<std::uint32_t> base_of;  // one per triangle: index of its base triangle
 };
 
 // Collects every leaf, tree by tree in base order, depth first.

@@ -42,10 +42,12 @@ std::uint32_t build_median_split(std::vector<Node>& nodes, std::vector<std::uint
   if (extent.y() > extent[axis]) axis = 1;
   if (extent.z() > extent[axis]) axis = 2;
   const std::uint32_t mid = begin + (end - begin) / 2;
-  std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) { return centre(a)[axis] < centre(b)[axis]; });
+  std::nth_element(
+      order.begin() + begin, order.begin() + mid, order.begin() + end,
+      [&](std::uint32_t a, std::uint32_t b) { return centre(a)[axis] < centre(b)[axis]; });
   build_median_split(nodes, order, begin, mid, leaf_size, centre, extend, after);
-  const std::uint32_t right = build_median_split(nodes, order, mid, end, leaf_size, centre, extend, after);
+  const std::uint32_t right =
+      build_median_split(nodes, order, mid, end, leaf_size, centre, extend, after);
   nodes[index].first = right;
   nodes[index].count = 0;
   after(index, begin, end);

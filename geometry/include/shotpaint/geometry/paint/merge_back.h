@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/subdivision_forest.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 

@@ -5,18 +5,18 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
-#include <map>
 #include <vector>
 
 #include "shotpaint/geometry/materials.h"
 #include "shotpaint/geometry/paint/paint_history.h"
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/sphere_paint.h"
 #include "shotpaint/geometry/paint/stroke.h"
 #include "shotpaint/geometry/paint/subdivision_forest.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 

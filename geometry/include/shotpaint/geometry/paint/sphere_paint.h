@@ -8,8 +8,8 @@
 #include <span>
 #include <vector>
 
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/subdivision_forest.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "shotpaint/geometry/primitive_distance.h"
 #include "shotpaint/geometry/paint/subdivision_forest.h"
+#include "shotpaint/geometry/primitive_distance.h"
 
 namespace shotpaint {
 
@@ -24,7 +24,7 @@ struct RefineOptions {
 
 struct RefineResult {
   std::size_t leaves_added = 0;  // net new leaves, propagation outside the region included
-  std::size_t blocked = 0;       // leaves left coarse because a locked (non-manifold) edge stops them
+  std::size_t blocked = 0;  // leaves left coarse because a locked (non-manifold) edge stops them
 };
 
 // Refines the trees of `roots` (base triangles that may meet `region`).

@@ -18,8 +18,8 @@
 
 namespace shotpaint {
 
-inline constexpr std::uint8_t kLeaf = 3;          // ForestNode::split_vertex of a leaf
-inline constexpr Material kInternal = 0xFF;       // material field of an internal node
+inline constexpr std::uint8_t kLeaf = 3;     // ForestNode::split_vertex of a leaf
+inline constexpr Material kInternal = 0xFF;  // material field of an internal node
 
 // One node of a bisection tree. Edge j of a node runs from v[j] to v[(j+1)%3].
 // An internal node with split_vertex s bisected the edge opposite v[s]; its
@@ -28,10 +28,10 @@ struct ForestNode {
   std::array<VertexId, 3> v;
   std::array<NodeId, 3> neighbor;  // leaves only: leaf across edge j, kNone on a border
   NodeId parent;
-  NodeId first_child;              // the two children are first_child and first_child + 1
-  Material material;               // leaves only; kInternal otherwise
-  std::uint8_t split_vertex;       // kLeaf, or 0..2 for an internal node
-  std::uint8_t locked_edges;       // bit j: edge j lies on a non-manifold base edge, never split
+  NodeId first_child;         // the two children are first_child and first_child + 1
+  Material material;          // leaves only; kInternal otherwise
+  std::uint8_t split_vertex;  // kLeaf, or 0..2 for an internal node
+  std::uint8_t locked_edges;  // bit j: edge j lies on a non-manifold base edge, never split
   std::uint8_t alive;
   bool is_leaf() const { return split_vertex == kLeaf; }
   bool operator==(const ForestNode&) const = default;

@@ -2,10 +2,9 @@
 // goes through, and the pieces of a split that more than one mode uses.
 #pragma once
 
-#include <vector>
-
-#include <TopoDS_Shape.hxx>
 #include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+#include <vector>
 
 #include "shotpaint/export/cad/brep_part.h"
 #include "shotpaint/export/split/split_report.h"

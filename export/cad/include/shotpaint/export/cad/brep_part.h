@@ -21,7 +21,7 @@ struct Rgb {
 };
 
 struct BrepBodyInfo {
-  std::string name;           // as the file named it; may be empty
+  std::string name;          // as the file named it; may be empty
   std::optional<Rgb> color;  // the body's colour, if the file gave one
   // The molding material a split assigned to the body (STEP writes its name
   // as the body's material); absent for parts read from files.

@@ -12,11 +12,11 @@
 
 #include "shotpaint/export/cad/brep_part.h"
 #include "shotpaint/export/cad/brep_tessellation.h"
-#include "shotpaint/geometry/boundary/boundary_curves.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
-#include "shotpaint/geometry/materials.h"
 #include "shotpaint/export/split/split_options.h"
 #include "shotpaint/export/split/split_report.h"
+#include "shotpaint/geometry/boundary/boundary_curves.h"
+#include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 

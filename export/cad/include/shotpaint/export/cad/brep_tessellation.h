@@ -4,11 +4,10 @@
 // mesh then map back onto the exact surfaces.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "shotpaint/export/cad/brep_part.h"
 #include "shotpaint/geometry/triangle_mesh.h"
@@ -27,10 +26,10 @@ struct TessellationOptions {
 };
 
 struct TessellatedPart {
-  TriangleMesh mesh;  // welded along face borders: closed where the part is
-  std::vector<std::uint32_t> face_of;             // per triangle: 0-based face index of the part
-  std::vector<std::array<Vec2, 3>> corner_uv;     // per triangle: (u, v) of its corners on that face
-  double linear_deflection = 0.0;                 // the value used
+  TriangleMesh mesh;                   // welded along face borders: closed where the part is
+  std::vector<std::uint32_t> face_of;  // per triangle: 0-based face index of the part
+  std::vector<std::array<Vec2, 3>> corner_uv;  // per triangle: (u, v) of its corners on that face
+  double linear_deflection = 0.0;              // the value used
 };
 
 // Meshes every face of the part (BRepMesh) and welds the faces' meshes along

@@ -2,10 +2,9 @@
 // the tessellation, turned into edges lying exactly on the part's faces.
 #pragma once
 
-#include <vector>
-
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
+#include <vector>
 
 #include "shotpaint/export/cad/brep_part.h"
 #include "shotpaint/export/cad/brep_tessellation.h"

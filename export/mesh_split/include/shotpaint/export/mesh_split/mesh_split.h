@@ -6,11 +6,11 @@
 #include <vector>
 
 #include "shotpaint/export/formats/mesh_body.h"
-#include "shotpaint/geometry/boundary/boundary_curves.h"
-#include "shotpaint/geometry/paint/leaf_mesh.h"
-#include "shotpaint/geometry/materials.h"
 #include "shotpaint/export/split/split_options.h"
 #include "shotpaint/export/split/split_report.h"
+#include "shotpaint/geometry/boundary/boundary_curves.h"
+#include "shotpaint/geometry/materials.h"
+#include "shotpaint/geometry/paint/leaf_mesh.h"
 
 namespace shotpaint {
 
