@@ -86,3 +86,22 @@ def test_repainting_an_unpainted_part_gives_its_mesh_back():
     out = shotpaint.repaint(shotpaint.Painting(points, triangles))
     assert (out["curves"], out["cut_triangles"], len(out["triangles"])) == (0, 0, 50)
     assert not out["materials"].any()
+
+
+def test_the_corner_filter_is_asked_for_and_leaves_the_painting_alone():
+    points, triangles = grid(12, 6.0)
+    painting = shotpaint.Painting(points, triangles)
+    # A thin stroke on a coarse grid: a staircase of sharp corners.
+    painting.paint([[1.0, 1.3, 0.0], [5.0, 4.1, 0.0]], radius=0.6, material=2)
+    codes, undo = painting.to_codes(), painting.undo_count
+    plain = shotpaint.boundaries(painting)
+    filtered = shotpaint.boundaries(painting, corner_angle_deg=135.0)
+    assert len(plain) == len(filtered) == 1
+    assert len(filtered[0].traced) < len(plain[0].traced)  # corners taken off the staircase
+    assert painting.to_codes() == codes and painting.undo_count == undo
+    smooth = shotpaint.repaint(painting, corner_angle_deg=135.0)
+    assert smooth["curves"] == 1
+    assert painting.to_codes() == codes
+    for bad in (0.0, -5.0, 200.0, float("nan")):
+        with pytest.raises(shotpaint.InvalidInputError, match="corner_angle_deg"):
+            shotpaint.boundaries(painting, corner_angle_deg=bad)

@@ -183,3 +183,19 @@ def test_changed_triangles_are_the_ones_a_display_must_redraw():
     assert set(painting.changed_triangles()) >= set(changed)
     with pytest.raises(shotpaint.InvalidInputError, match="entry 0"):
         painting.leaf_triangles([len(triangles)])
+
+
+def test_the_kernels_limits_and_names_come_from_the_module():
+    assert shotpaint.MATERIAL_COUNT == 16  # ids 0..15
+    assert shotpaint.MATERIALS_IN_3MF == 15  # what a saved painting carries: 0..14
+    defaults = shotpaint.default_materials()
+    assert [m["id"] for m in defaults] == list(range(shotpaint.MATERIAL_COUNT))
+    assert defaults[0]["name"] == "Base" and defaults[3]["name"] == "Paint 3"
+    assert len({m["color"] for m in defaults}) == shotpaint.MATERIAL_COUNT
+    assert shotpaint.SPLIT_MODES == ("skin", "cut")
+    points, triangles = grid(4, 1.0)
+    painting = shotpaint.Painting(points, triangles)
+    painting.paint([0.5, 0.5, 0.0], radius=0.2, material=shotpaint.MATERIALS_IN_3MF - 1)
+    with pytest.raises(shotpaint.InvalidInputError, match="outside 0..14"):
+        painting.paint([0.5, 0.5, 0.0], radius=0.2, material=shotpaint.MATERIALS_IN_3MF)
+    assert len(painting.to_codes()) == len(triangles)
