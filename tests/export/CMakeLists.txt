@@ -39,7 +39,7 @@ target_include_directories(cad_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${SHOTPAI
 target_include_directories(cad_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(cad_tests PRIVATE shotpaint_cad shotpaint_samples shotpaint_io
   nlohmann_json::nlohmann_json GTest::gtest_main
-  TKernel TKMath TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKPrim TKXSBase TKSTEP TKIGES)
+  TKernel TKMath TKG3d TKGeomBase TKGeomAlgo TKBRep TKTopAlgo TKPrim TKFillet TKXSBase TKSTEP TKIGES)
 target_compile_definitions(cad_tests PRIVATE SHOTPAINT_TEST_TMP="${SHOTPAINT_EXPORT_TEST_TMP}"
   SHOTPAINT_FREECAD_CHECK="${CMAKE_SOURCE_DIR}/tests/freecad/check_step_bodies.py")
 gtest_discover_tests(cad_tests DISCOVERY_TIMEOUT 60)

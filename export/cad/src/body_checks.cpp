@@ -1,4 +1,4 @@
-#include "shotpaint/export/cad/body_checks.h"
+#include "body_checks.h"
 
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Common.hxx>
@@ -18,12 +18,18 @@
 #include <Bnd_Box.hxx>
 #include <GProp_GProps.hxx>
 #include <Geom2d_Curve.hxx>
+#include <GeomAdaptor_Surface.hxx>
 #include <GeomConvert.hxx>
+#include <GeomConvert_ApproxSurface.hxx>
 #include <GeomLProp_SLProps.hxx>
 #include <Geom_BSplineSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_OffsetSurface.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_SphericalSurface.hxx>
 #include <Geom_Surface.hxx>
 #include <Geom_SurfaceOfLinearExtrusion.hxx>
+#include <Geom_ToroidalSurface.hxx>
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
@@ -59,21 +65,58 @@ constexpr int kLeastRaysPerFace = 32;
 // faster but was 1e-9 off on a rational loft and up to 1% off on sweeps.
 constexpr double kFaceTolerance = 1e-9;  // relative, per face
 
+// A canonic surface with a radius of (nearly) nothing, such as a torus
+// offset by exactly its minor radius: its vanishing Jacobian keeps
+// Gauss-Kronrod busy for minutes.
+bool collapsed(const Handle(Geom_Surface) & s) {
+  if (const auto torus = Handle(Geom_ToroidalSurface)::DownCast(s); !torus.IsNull()) {
+    return torus->MinorRadius() <= 1e-9 * torus->MajorRadius();
+  }
+  if (const auto cylinder = Handle(Geom_CylindricalSurface)::DownCast(s); !cylinder.IsNull()) {
+    return cylinder->Radius() <= 1e-12;
+  }
+  if (const auto sphere = Handle(Geom_SphericalSurface)::DownCast(s); !sphere.IsNull()) {
+    return sphere->Radius() <= 1e-12;
+  }
+  return false;
+}
+
 // OCCT's Gauss-Kronrod splits a face's boundary curves at their knots only
 // on B-spline surfaces; on a sweep (the cut-through mode's cutting surfaces)
 // it chases every knot of the curves adaptively, ~100 times slower. The same
 // face on the sweep written exactly as a B-spline surface (same parameters,
 // so the edges' curves on it stay) integrates fast, and closer to the truth.
+//
+// A skin's inner faces are offsets of the part's. An offset of a plane,
+// cylinder, cone, sphere or torus is one of those again, with the same
+// (u, v), and is integrated as such. One without (an offset of a B-spline,
+// or of a fillet's torus by its own radius, which collapses to a circle) is
+// integrated on a B-spline within 1e-9 of it, same (u, v): as an offset, one
+// such face under a 2 mm fillet took 150 s.
 TopoDS_Face with_spline_surface(const TopoDS_Face& face) {
   TopLoc_Location location;
-  const Handle(Geom_Surface) sweep = BRep_Tool::Surface(face, location);
-  if (!sweep->IsKind(STANDARD_TYPE(Geom_SurfaceOfLinearExtrusion))) return face;
+  const Handle(Geom_Surface) given = BRep_Tool::Surface(face, location);
   double u0, u1, v0, v1;
   BRepTools::UVBounds(face, u0, u1, v0, v1);
-  Handle(Geom_BSplineSurface) spline;
+  Handle(Geom_Surface) spline;
   try {
-    spline = GeomConvert::SurfaceToBSplineSurface(
-        new Geom_RectangularTrimmedSurface(sweep, u0, u1, v0, v1));
+    if (given->IsKind(STANDARD_TYPE(Geom_OffsetSurface))) {
+      spline = Handle(Geom_OffsetSurface)::DownCast(given)->Surface();
+      if (spline.IsNull() || collapsed(spline)) {
+        Bnd_Box box;
+        BRepBndLib::Add(face, box, /*useTriangulation=*/false);
+        const Handle(GeomAdaptor_Surface) bounded = new GeomAdaptor_Surface(given, u0, u1, v0, v1);
+        GeomConvert_ApproxSurface approx(bounded, 1e-9 * std::sqrt(box.SquareExtent()), GeomAbs_C1,
+                                         GeomAbs_C1, 9, 9, 100, 0);
+        if (!approx.HasResult()) return face;
+        spline = approx.Surface();
+      }
+    } else if (given->IsKind(STANDARD_TYPE(Geom_SurfaceOfLinearExtrusion))) {
+      spline = GeomConvert::SurfaceToBSplineSurface(
+          new Geom_RectangularTrimmedSurface(given, u0, u1, v0, v1));
+    } else {
+      return face;
+    }
   } catch (const Standard_Failure&) {
     return face;
   }

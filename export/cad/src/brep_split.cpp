@@ -38,9 +38,9 @@
 #include <map>
 #include <string>
 
+#include "body_checks.h"
+#include "curve_edges.h"
 #include "occt_part.h"
-#include "shotpaint/export/cad/body_checks.h"
-#include "shotpaint/export/cad/curve_edges.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
 
@@ -214,12 +214,17 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     }
   }
   step(o, "splitting the faces along the curves");
-  splitter.SetArguments(arguments);
-  splitter.SetTools(curve_edges);
-  splitter.SetFuzzyValue(1e-6 * diagonal);
-  splitter.Build();
-  if (splitter.HasErrors()) throw TopologyError("split: imprinting the curves on the faces failed");
-  const TopoDS_Shape split = splitter.Shape();
+  TopoDS_Shape split = whole;  // boundaries all on the part's own edges: nothing to imprint
+  if (!curve_edges.IsEmpty()) {
+    splitter.SetArguments(arguments);
+    splitter.SetTools(curve_edges);
+    splitter.SetFuzzyValue(1e-6 * diagonal);
+    splitter.Build();
+    if (splitter.HasErrors()) {
+      throw TopologyError("split: imprinting the curves on the faces failed");
+    }
+    split = splitter.Shape();
+  }
 
   step(o, "finding each face's material");
   const TriangleBvh on_paint(painted.mesh);

@@ -4,7 +4,7 @@
 // and placed in each face's (u, v) through that edge's p-curves, so both runs
 // end exactly on the edge. A 2D interpolation per run keeps the 3D edge on
 // the surface everywhere, not only at the points.
-#include "shotpaint/export/cad/curve_edges.h"
+#include "curve_edges.h"
 
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepClass_FaceClassifier.hxx>
@@ -22,8 +22,10 @@
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -287,6 +289,110 @@ std::vector<Vec3> curve_points_on_part(const BrepPart& part, const TessellatedPa
   return out;
 }
 
+namespace {
+
+// A point of the curve put on an edge of the part.
+struct OnEdge {
+  int edge = 0;  // in the part's edge map, 1-based
+  double t = 0.0;
+  Vec3 point = Vec3::Zero();
+};
+
+// The mean length of the traced staircase's edges: how finely the painting
+// can place a boundary there.
+double traced_edge_length(const SmoothBoundary& curve) {
+  const std::vector<Vec3>& x = curve.traced.points;
+  if (x.size() < 2) return 0.0;
+  double length = 0.0;
+  for (std::size_t i = 1; i < x.size(); ++i) length += (x[i] - x[i - 1]).norm();
+  std::size_t edges = x.size() - 1;
+  if (curve.traced.closed) length += (x.front() - x.back()).norm(), ++edges;
+  return length / double(edges);
+}
+
+// The curve's stretches that run along an edge of the part, within `snap`,
+// for at least three times `snap` along it, crossing it on the way: each of
+// their points on that edge. A boundary
+// the painting could only place to within a leaf, running beside a face's
+// edge (the junction of a fillet and the face it rounds, most often), is
+// meant to end on that edge; imprinted as it is, it would zigzag across the
+// edge and leave slivers the thickening and the Booleans cannot take.
+std::vector<std::optional<OnEdge>> stretches_on_edges(const BrepPart::Impl& p,
+                                                      const TopTools_IndexedMapOfShape& edges,
+                                                      const std::vector<Mapped>& mapped,
+                                                      bool closed, double snap) {
+  const std::size_t n = mapped.size();
+  std::vector<std::optional<OnEdge>> near(n);
+  if (!(snap > 0.0)) return near;
+  for (std::size_t i = 0; i < n; ++i) {
+    const TopoDS_Face& face = face_of(p, mapped[i].face);
+    const gp_Pnt x(mapped[i].point.x(), mapped[i].point.y(), mapped[i].point.z());
+    double best = snap;
+    for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+      const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
+      if (BRep_Tool::Degenerated(edge) || BRep_Tool::IsClosed(edge, face)) continue;
+      double first = 0.0, last = 0.0;
+      const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
+      if (c.IsNull()) continue;
+      GeomAPI_ProjectPointOnCurve project(x, c, first, last);
+      if (project.NbPoints() == 0 || project.LowerDistance() > best) continue;
+      best = project.LowerDistance();
+      const gp_Pnt q = project.NearestPoint();
+      near[i] = OnEdge{edges.FindIndex(edge), project.LowerDistanceParameter(),
+                       Vec3(q.X(), q.Y(), q.Z())};
+    }
+  }
+  // Keep only stretches long enough to run along the edge, not across it.
+  std::vector<std::optional<OnEdge>> kept(n);
+  const bool all = std::all_of(near.begin(), near.end(),
+                               [&](const auto& o) { return o && o->edge == near.front()->edge; });
+  if (closed && all) return near;
+  std::size_t i = 0;
+  // A closed curve's stretch may wrap round its start: begin after a gap.
+  std::size_t start = 0;
+  if (closed) {
+    while (start < n && near[start]) ++start;
+    if (start == n) start = 0;
+  }
+  while (i < n) {
+    const std::size_t first = (start + i) % n;
+    if (!near[first]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < n && near[(start + j + 1) % n] &&
+           near[(start + j + 1) % n]->edge == near[first]->edge) {
+      ++j;
+    }
+    // Along the edge, not across it: a curve crossing the edge has all its
+    // near points project onto the edge close to one point. And zigzagging
+    // across it: a curve that only comes near an edge and stays on its face
+    // is imprinted as it is (snapping it would join the edge at a grazing
+    // angle, which leaves slivers of its own).
+    const double along = (near[(start + j) % n]->point - near[first]->point).norm();
+    bool crosses = false;
+    for (std::size_t k = i; k < j && !crosses; ++k) {
+      crosses = mapped[(start + k) % n].face != mapped[(start + k + 1) % n].face;
+    }
+    if (along >= 3.0 * snap && crosses) {
+      for (std::size_t k = i; k <= j; ++k) kept[(start + k) % n] = near[(start + k) % n];
+    }
+    i = j + 1;
+  }
+  return kept;
+}
+
+// Whether `edge` is one of `face`'s edges.
+bool bounds(const TopoDS_Face& face, const TopoDS_Edge& edge) {
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next()) {
+    if (e.Current().IsSame(edge)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, const TriangleBvh& bvh,
                           const SmoothBoundary& curve, std::size_t index,
                           const DividedPart* divided) {
@@ -294,54 +400,123 @@ CurveOnPart curve_on_part(const BrepPart& part, const TessellatedPart& mesh, con
   const std::string name = curve_name(curve, index);
   const double tolerance = 1e-7 * part.bounds().diagonal();
   CurveOnPart out;
-  const std::vector<Mapped> mapped = map_onto_faces(part, mesh, bvh, curve, name, divided);
+  std::vector<Mapped> mapped = map_onto_faces(part, mesh, bvh, curve, name, divided);
 
   TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
   TopExp::MapShapesAndAncestors(p.shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(p.shape, TopAbs_EDGE, edges);
   const bool closed = curve.traced.closed;
   const std::size_t n = mapped.size();
-  // A closed curve starts right after a change of face (or a crossing of a
-  // seam), so no run wraps round.
+  std::vector<std::optional<OnEdge>> on_edge =
+      stretches_on_edges(p, edges, mapped, closed, 0.5 * traced_edge_length(curve));
+  // A point on an edge can only end or start a run on a face the edge bounds.
+  const auto edge_of = [&](const OnEdge& o) { return TopoDS::Edge(edges(o.edge)); };
+  const auto snapped = [&](std::size_t i) { return on_edge[i % n].has_value(); };
+  if (closed && std::all_of(on_edge.begin(), on_edge.end(), [](const auto& o) { return o; })) {
+    out.on_edges = true;  // the boundary is the part's own edges: nothing to imprint
+    return out;
+  }
+  // A closed curve starts right after a change of face, the crossing of a
+  // seam or the end of a stretch on an edge, so no run wraps round.
   const auto breaks = [&](const Mapped& x, const Mapped& y) {
     return x.face != y.face || crosses_seam(p, x, y);
   };
   std::size_t start = 0;
+  bool any_snapped = false;
   if (closed) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (breaks(mapped[i], mapped[(i + 1) % n])) {
+      if (snapped(i) && !snapped(i + 1)) {
         start = (i + 1) % n;
+        any_snapped = true;
         break;
       }
     }
+    if (!any_snapped) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (breaks(mapped[i], mapped[(i + 1) % n])) {
+          start = (i + 1) % n;
+          break;
+        }
+      }
+    }
+  } else {
+    any_snapped = std::any_of(on_edge.begin(), on_edge.end(), [](const auto& o) { return o; });
   }
   const std::size_t steps = closed ? n : n - 1;
   std::vector<Run> runs;
-  Run run{mapped[start].face, {mapped[start].uv}, {mapped[start].point}};
-  bool crossed = false;
+  std::optional<Run> run;
+  bool crossed = any_snapped;
+  // Starts a run on face `face` at a point on an edge, where the curve comes
+  // off it.
+  const auto run_from_edge = [&](const OnEdge& o, std::uint32_t face) {
+    return Run{face, {uv_on(edge_of(o), face_of(p, face), o.t)}, {o.point}};
+  };
   try {
+    const std::size_t first = start % n;
+    if (!snapped(first)) {
+      if (closed && snapped(first + n - 1) &&
+          bounds(face_of(p, mapped[first].face), edge_of(*on_edge[(first + n - 1) % n]))) {
+        run = run_from_edge(*on_edge[(first + n - 1) % n], mapped[first].face);
+        run->uv.push_back(mapped[first].uv);
+        run->points.push_back(mapped[first].point);
+      } else {
+        run = Run{mapped[first].face, {mapped[first].uv}, {mapped[first].point}};
+      }
+    }
     for (std::size_t k = 0; k < steps; ++k) {
-      const Mapped& x = mapped[(start + k) % n];
-      const Mapped& y = mapped[(start + k + 1) % n];
+      const std::size_t ix = (start + k) % n, iy = (start + k + 1) % n;
+      const Mapped& x = mapped[ix];
+      const Mapped& y = mapped[iy];
+      if (snapped(iy)) {
+        // Onto an edge: the run ends where the curve reaches it.
+        if (run) {
+          const TopoDS_Edge e = edge_of(*on_edge[iy]);
+          if (!bounds(face_of(p, run->face), e)) {
+            throw TopologyError(name + " runs along an edge that face " +
+                                std::to_string(run->face) + " does not reach");
+          }
+          run->uv.push_back(uv_on(e, face_of(p, run->face), on_edge[iy]->t));
+          run->points.push_back(on_edge[iy]->point);
+          runs.push_back(std::move(*run));
+          run.reset();
+        }
+        continue;
+      }
+      if (!run) {
+        // Off an edge onto face y's: the run starts on the edge.
+        const OnEdge& o = *on_edge[ix];
+        if (!bounds(face_of(p, y.face), edge_of(o))) {
+          throw TopologyError(name + " leaves an edge into face " + std::to_string(y.face) +
+                              ", which the edge does not bound");
+        }
+        run = run_from_edge(o, y.face);
+        run->uv.push_back(y.uv);
+        run->points.push_back(y.point);
+        continue;
+      }
       if (!breaks(x, y)) {
-        run.uv.push_back(y.uv);
-        run.points.push_back(y.point);
+        run->uv.push_back(y.uv);
+        run->points.push_back(y.point);
         continue;
       }
       const Crossing c =
           x.face == y.face ? cross_seam(p, x, y, name) : cross(p, edge_faces, x, y, name);
-      run.uv.push_back(c.uv_a);
-      run.points.push_back(c.point);
-      runs.push_back(std::move(run));
+      run->uv.push_back(c.uv_a);
+      run->points.push_back(c.point);
+      runs.push_back(std::move(*run));
       run = Run{y.face, {c.uv_b, y.uv}, {c.point, y.point}};
       crossed = true;
     }
-    if (closed && crossed) {
-      // The last step crossed into the first run's face: that crossing is
-      // where the first run begins.
-      runs.front().uv.insert(runs.front().uv.begin(), run.uv.front());
-      runs.front().points.insert(runs.front().points.begin(), run.points.front());
-    } else {
-      runs.push_back(std::move(run));
+    if (run) {
+      if (closed && crossed && !any_snapped) {
+        // The last step crossed into the first run's face: that crossing is
+        // where the first run begins.
+        runs.front().uv.insert(runs.front().uv.begin(), run->uv.front());
+        runs.front().points.insert(runs.front().points.begin(), run->points.front());
+      } else {
+        runs.push_back(std::move(*run));
+      }
     }
     for (const Run& r : runs) {
       out.edges.push_back(edge_on_face(p, r, closed && !crossed, tolerance, name));

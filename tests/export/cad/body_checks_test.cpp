@@ -1,4 +1,4 @@
-#include "shotpaint/export/cad/body_checks.h"
+#include "body_checks.h"
 
 #include <gtest/gtest.h>
 

@@ -2,12 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <BRepAdaptor_Curve.hxx>
+#include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
 #include <cmath>
 #include <string>
 
 #include "export/export_test_support.h"
 #include "occt_part.h"
+#include "shotpaint/export/cad/split_painted_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
 #include "shotpaint/samples/toothbrush.h"
@@ -266,6 +272,52 @@ TEST(BrepSplit, BadInputIsRefusedBeforeAnyWork) {
   std::fill(everything.materials.begin(), everything.materials.end(), Material{2});
   EXPECT_THROW(split_part(b.part, b.mesh, everything, b.curves, materials, {}), InvalidInputError);
 }
+
+// The most ordinary overmold part: a cylinder R 10, 80 long, with 2 mm
+// fillets on both circular edges. One dab at the centre of its top end.
+BrepPart filleted_cylinder() {
+  const TopoDS_Shape cylinder = BRepPrimAPI_MakeCylinder(10.0, 80.0).Shape();
+  BRepFilletAPI_MakeFillet round(cylinder);
+  for (TopExp_Explorer e(cylinder, TopAbs_EDGE); e.More(); e.Next()) {
+    BRepAdaptor_Curve c(TopoDS::Edge(e.Current()));
+    if (c.GetType() == GeomAbs_Circle) round.Add(2.0, TopoDS::Edge(e.Current()));
+  }
+  return make_part(round.Shape());
+}
+
+class FilletedEndDab : public ::testing::TestWithParam<double> {};
+
+TEST_P(FilletedEndDab, SplitsInSkinModeAtEveryThickness) {
+  // Radius 8 puts the boundary on the junction of the flat end and the
+  // fillet (tangent faces): the curve zigzagged across that edge and left
+  // slivers ("the Boolean that cuts out the skins failed", "the Paint 1 skin
+  // came out empty"). It now runs along the edge, so the skin is the flat
+  // end's disc, t thick. Painted and split as every caller does it.
+  const double radius = GetParam();
+  const BrepPart part = filleted_cylinder();
+  const TessellatedPart mesh = tessellate(part);
+  for (double t : {0.5, 1.5}) {
+    SCOPED_TRACE("R " + std::to_string(radius) + ", t " + std::to_string(t));
+    PaintedMesh painting(mesh.mesh);
+    StrokeSample dab;
+    dab.position = painting.surface().closest_point(Vec3(0.0, 0.0, 85.0)).point;
+    dab.radius = radius;
+    dab.material = 1;
+    painting.paint_stroke({0, {dab}});
+    SplitOptions options;
+    options.thickness = t;
+    PaintedPartSplit r;
+    ASSERT_NO_THROW(r = split_painted_part(part, mesh, painting, MaterialTable{}, options));
+    ASSERT_EQ(r.split.report.bodies.size(), 2u);
+    expect_sound(r.split, part.volume());
+    if (radius == 8.0) {
+      EXPECT_NEAR(r.split.report.bodies[1].volume, M_PI * 64.0 * t, 1e-6 * M_PI * 64.0 * t);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Radii, FilletedEndDab, ::testing::Values(6.0, 8.0, 10.0, 12.0, 14.0, 18.0),
+                         [](const auto& info) { return "R" + std::to_string(int(info.param)); });
 
 }  // namespace
 }  // namespace shotpaint

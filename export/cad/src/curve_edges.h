@@ -26,6 +26,9 @@ DividedPart divide_closed_faces(const BrepPart& part);
 
 struct CurveOnPart {
   std::vector<TopoDS_Edge> edges;  // in curve order; each on one face
+  // The whole (closed) curve runs along edges the part has already: there is
+  // nothing to imprint.
+  bool on_edges = false;
 };
 
 // Maps every point of `curve` (on the tessellation, found with `bvh` over
@@ -33,7 +36,11 @@ struct CurveOnPart {
 // face to a neighbour (at the shared edge, through its p-curves), and
 // interpolates each run as a 2D B-spline in the face's (u, v): the edges lie
 // on the surfaces exactly. A curve crossing a periodic face's seam is cut
-// there the same way (the seam edge's two p-curves). Throws TopologyError
+// there the same way (the seam edge's two p-curves). Stretches that run
+// along one of the part's edges, within half the traced staircase's edge
+// length, for three times that along it and crossing it on the way (a
+// zigzag across it), are put on that edge: no new edge is
+// made along them, and the runs beside them end exactly on it. Throws TopologyError
 // naming the curve and the faces when it passes between faces that share no
 // edge.
 // With `divided`, the edges are made on its faces instead (each point goes to
