@@ -17,7 +17,11 @@
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
+#include <BRepOffset_MakeOffset.hxx>
+#include <GProp_GProps.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
@@ -27,6 +31,7 @@
 #include <TColgp_HArray1OfPnt.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_ListOfShape.hxx>
+#include <TopTools_MapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Face.hxx>
@@ -36,6 +41,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "body_checks.h"
@@ -166,8 +172,13 @@ std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
       if (!fuse.IsDeleted(argument)) out = solids_of(argument);
       return out;
     }
+    // The history can list a solid more than once (on its own and inside a
+    // compound): each counts once, or a skin would be two bodies.
+    TopTools_MapOfShape seen;
     for (const TopoDS_Shape& piece : modified) {
-      for (const TopoDS_Shape& solid : solids_of(piece)) out.push_back(solid);
+      for (const TopoDS_Shape& solid : solids_of(piece)) {
+        if (seen.Add(solid)) out.push_back(solid);
+      }
     }
     return out;
   };
@@ -192,6 +203,53 @@ TopoDS_Compound compound_of(const std::vector<TopoDS_Shape>& shapes) {
   builder.MakeCompound(c);
   for (const TopoDS_Shape& s : shapes) builder.Add(c, s);
   return c;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+// Whether a skin tool is one: a valid solid whose volume is that of its
+// patch times the thickness, give or take what the curvature makes of it
+// (an inside-out or self-crossing offset is far off, or negative).
+bool sound_tool(const TopoDS_Shape& tool, double patch_area, double thickness) {
+  if (tool.IsNull() || !BRepCheck_Analyzer(tool).IsValid()) return false;
+  const double v = volume_of(tool), flat = patch_area * thickness;
+  return v > 0.3 * flat && v < 3.0 * flat;
+}
+
+double area_of(const TopoDS_Shape& shape) {
+  GProp_GProps props;
+  BRepGProp::SurfaceProperties(shape, props);
+  return props.Mass();
+}
+
+// The skin tool under a patch (a sewn shell of the part's faces): the patch
+// and its offset by -t, joined by side walls. The simple offset is fast and
+// right where the patch is smooth; across a crease (a chamfer, a face's
+// edge) its offset faces part or cross, and the offset with its faces
+// extended to their intersections is taken instead. Nothing when neither
+// gives a sound tool.
+std::optional<TopoDS_Shape> thicken(const TopoDS_Shape& patch, double thickness, double diagonal) {
+  const double area = area_of(patch);
+  try {
+    BRepOffsetAPI_MakeThickSolid simple;
+    simple.MakeThickSolidBySimple(patch, -thickness);
+    simple.Build();
+    if (simple.IsDone() && sound_tool(simple.Shape(), area, thickness)) return simple.Shape();
+  } catch (const Standard_Failure&) {
+  }
+  try {
+    BRepOffset_MakeOffset joined(patch, -thickness, 1e-7 * diagonal, BRepOffset_Skin,
+                                 /*Intersection=*/Standard_False, /*SelfInter=*/Standard_False,
+                                 GeomAbs_Intersection, /*Thickening=*/Standard_True);
+    joined.MakeOffsetShape();
+    if (joined.IsDone() && sound_tool(joined.Shape(), area, thickness)) return joined.Shape();
+  } catch (const Standard_Failure&) {
+  }
+  return std::nullopt;
 }
 
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
@@ -244,15 +302,15 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
     for (const TopoDS_Face& f : faces) sewing.Add(f);
     sewing.Perform();
-    BRepOffsetAPI_MakeThickSolid thick;
-    thick.MakeThickSolidBySimple(sewing.SewedShape(), -o.thickness);
-    thick.Build();
-    if (!thick.IsDone()) {
-      throw TopologyError("split: thickening the " + materials.at(m).name + " region by " +
-                          std::to_string(o.thickness) + " failed");
+    const std::optional<TopoDS_Shape> tool = thicken(sewing.SewedShape(), o.thickness, diagonal);
+    if (!tool) {
+      throw TopologyError("split: the " + materials.at(m).name + " region cannot be thickened by " +
+                          number(o.thickness) +
+                          " (the part is too curved or too thin under it there); a thinner skin, "
+                          "or a region that stays off sharp edges, can be");
     }
     order.push_back(m);
-    tools_of.push_back(thick.Shape());
+    tools_of.push_back(*tool);
   }
 
   step(o, "cutting the skins out of the part");
