@@ -33,6 +33,7 @@ add_executable(cad_tests
   cad/brep_text_test.cpp
   cad/curve_step_test.cpp
   cad/section_loft_test.cpp
+  cad/skin_tool_test.cpp
   cad/split_painted_part_test.cpp
 )
 target_include_directories(cad_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${SHOTPAINT_CAD_PRIVATE_INCLUDE})

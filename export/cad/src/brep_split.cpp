@@ -1,6 +1,6 @@
 // The B-rep split. Skin mode imprints the boundary curves on the part's faces
 // (General Fuse splitter), gives every face the material painted on it,
-// thickens each painted patch inward (MakeThickSolidBySimple) and takes it
+// thickens each painted patch inward (skin_tool.h) and takes it
 // out of the part with Booleans, so skins and substrate share their faces
 // exactly. Cut mode sweeps each closed boundary along a direction into a
 // tube that splits the part.
@@ -17,11 +17,7 @@
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
-#include <BRepCheck_Analyzer.hxx>
-#include <BRepGProp.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
-#include <BRepOffset_MakeOffset.hxx>
-#include <GProp_GProps.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
@@ -46,6 +42,7 @@
 
 #include "body_checks.h"
 #include "curve_edges.h"
+#include "skin_tool.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
@@ -145,6 +142,18 @@ void put_substrate_first(Pieces& out, const TopoDS_Shape& substrate, const Mater
 // integrate them properly): enough to see a piece missing.
 constexpr double kRoughVolume = 1e-2;
 
+// A piece of less than this share of the part's volume is empty.
+constexpr double kEmptyShare = 1e-9;
+
+// The solids of `shape` that hold some volume.
+std::vector<TopoDS_Shape> solids_with_volume(const TopoDS_Shape& shape, double part_volume) {
+  std::vector<TopoDS_Shape> out;
+  for (const TopoDS_Shape& s : solids_of(shape)) {
+    if (std::abs(volume_of(s)) > kEmptyShare * part_volume) out.push_back(s);
+  }
+  return out;
+}
+
 // The part's pieces after one general fuse with `tools` (a Common and a
 // Cut per tool took several times as long), each with the indices of the
 // tools it lies in: a piece that is also one of a tool's pieces is inside
@@ -184,8 +193,11 @@ std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
   };
   std::vector<std::vector<TopoDS_Shape>> tool_pieces;
   for (const TopoDS_Shape& t : tools) tool_pieces.push_back(images(t));
+  // Coincident faces can leave a solid that bounds nothing: it is no body.
+  const double nothing = kEmptyShare * volume_of(part);
   std::vector<FusedPiece> out;
   for (const TopoDS_Shape& piece : images(part)) {
+    if (std::abs(volume_of(piece)) <= nothing) continue;
     FusedPiece f{piece, {}};
     for (std::size_t k = 0; k < tools.size(); ++k) {
       for (const TopoDS_Shape& t : tool_pieces[k]) {
@@ -211,46 +223,9 @@ std::string number(double v) {
   return text;
 }
 
-// Whether a skin tool is one: a valid solid whose volume is that of its
-// patch times the thickness, give or take what the curvature makes of it
-// (an inside-out or self-crossing offset is far off, or negative).
-bool sound_tool(const TopoDS_Shape& tool, double patch_area, double thickness) {
-  if (tool.IsNull() || !BRepCheck_Analyzer(tool).IsValid()) return false;
-  const double v = volume_of(tool), flat = patch_area * thickness;
-  return v > 0.3 * flat && v < 3.0 * flat;
-}
-
-double area_of(const TopoDS_Shape& shape) {
-  GProp_GProps props;
-  BRepGProp::SurfaceProperties(shape, props);
-  return props.Mass();
-}
-
-// The skin tool under a patch (a sewn shell of the part's faces): the patch
-// and its offset by -t, joined by side walls. The simple offset is fast and
-// right where the patch is smooth; across a crease (a chamfer, a face's
-// edge) its offset faces part or cross, and the offset with its faces
-// extended to their intersections is taken instead. Nothing when neither
-// gives a sound tool.
-std::optional<TopoDS_Shape> thicken(const TopoDS_Shape& patch, double thickness, double diagonal) {
-  const double area = area_of(patch);
-  try {
-    BRepOffsetAPI_MakeThickSolid simple;
-    simple.MakeThickSolidBySimple(patch, -thickness);
-    simple.Build();
-    if (simple.IsDone() && sound_tool(simple.Shape(), area, thickness)) return simple.Shape();
-  } catch (const Standard_Failure&) {
-  }
-  try {
-    BRepOffset_MakeOffset joined(patch, -thickness, 1e-7 * diagonal, BRepOffset_Skin,
-                                 /*Intersection=*/Standard_False, /*SelfInter=*/Standard_False,
-                                 GeomAbs_Intersection, /*Thickening=*/Standard_True);
-    joined.MakeOffsetShape();
-    if (joined.IsDone() && sound_tool(joined.Shape(), area, thickness)) return joined.Shape();
-  } catch (const Standard_Failure&) {
-  }
-  return std::nullopt;
-}
+// How far the bodies' volumes may sum from the part's (relative), and how
+// much they may share.
+constexpr double kSumTolerance = 1e-6;
 
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
                   const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
@@ -302,7 +277,7 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
     for (const TopoDS_Face& f : faces) sewing.Add(f);
     sewing.Perform();
-    const std::optional<TopoDS_Shape> tool = thicken(sewing.SewedShape(), o.thickness, diagonal);
+    const std::optional<TopoDS_Shape> tool = skin_tool(sewing.SewedShape(), o.thickness, diagonal);
     if (!tool) {
       throw TopologyError("split: the " + materials.at(m).name + " region cannot be thickened by " +
                           number(o.thickness) +
@@ -369,10 +344,10 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
           throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name +
                               " skin failed");
         }
-        skins[k] = solids_of(skin.Shape());
+        skins[k] = solids_with_volume(skin.Shape(), part_volume);
         rest = cut.Shape();
       }
-      substrate = solids_of(rest);
+      substrate = solids_with_volume(rest, part_volume);
     }
     double sum = 0.0;
     for (const TopoDS_Shape& x : substrate) sum += volume_of(x);
@@ -573,6 +548,17 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
         throw TopologyError("split: the body " + b.name + " came out " +
                             (b.valid ? "open" : "invalid") + " (BRepCheck_Analyzer)");
       }
+    }
+    // Bodies that do not add up to the part, or overlap, are no split.
+    const SplitReport& r = result.report;
+    if (r.volume_sum_error > kSumTolerance) {
+      throw TopologyError("split: the bodies' volumes add up to the part's only within " +
+                          number(r.volume_sum_error) + " (the checks ask for " +
+                          number(kSumTolerance) + ")");
+    }
+    if (r.overlap_volume > kSumTolerance * r.input_volume) {
+      throw TopologyError("split: the bodies overlap by " + number(r.overlap_volume) +
+                          " (the checks ask for none)");
     }
     return result;
   } catch (const Standard_Failure& e) {

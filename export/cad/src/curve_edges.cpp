@@ -311,8 +311,9 @@ double traced_edge_length(const SmoothBoundary& curve) {
 }
 
 // The curve's stretches that run along an edge of the part, within `snap`,
-// for at least three times `snap` along it, crossing it on the way: each of
-// their points on that edge. A boundary
+// for at least three times `snap` along it, crossing it on the way, or
+// crossing it there and back however short: each of their points on that
+// edge. A boundary
 // the painting could only place to within a leaf, running beside a face's
 // edge (the junction of a fillet and the face it rounds, most often), is
 // meant to end on that edge; imprinted as it is, it would zigzag across the
@@ -370,12 +371,14 @@ std::vector<std::optional<OnEdge>> stretches_on_edges(const BrepPart::Impl& p,
     // across it: a curve that only comes near an edge and stays on its face
     // is imprinted as it is (snapping it would join the edge at a grazing
     // angle, which leaves slivers of its own).
+    // A stretch that crosses the edge and comes back (twice or more) is a
+    // zigzag however short it is: snapped too.
     const double along = (near[(start + j) % n]->point - near[first]->point).norm();
-    bool crosses = false;
-    for (std::size_t k = i; k < j && !crosses; ++k) {
-      crosses = mapped[(start + k) % n].face != mapped[(start + k + 1) % n].face;
+    int crossings = 0;
+    for (std::size_t k = i; k < j; ++k) {
+      crossings += mapped[(start + k) % n].face != mapped[(start + k + 1) % n].face;
     }
-    if (along >= 3.0 * snap && crosses) {
+    if ((along >= 3.0 * snap && crossings >= 1) || crossings >= 2) {
       for (std::size_t k = i; k <= j; ++k) kept[(start + k) % n] = near[(start + k) % n];
     }
     i = j + 1;

@@ -319,5 +319,31 @@ TEST_P(FilletedEndDab, SplitsInSkinModeAtEveryThickness) {
 INSTANTIATE_TEST_SUITE_P(Radii, FilletedEndDab, ::testing::Values(6.0, 8.0, 10.0, 12.0, 14.0, 18.0),
                          [](const auto& info) { return "R" + std::to_string(int(info.param)); });
 
+TEST(BrepSplit, SkinOverASharpRim) {
+  // A dab on the rim of a plain cylinder's flat end: the patch is part end
+  // and part side, meeting at a right angle. The simple offset of the two
+  // crossed itself there (BRepCheck passed it) and the skin came out empty.
+  const BrepPart part = make_part(BRepPrimAPI_MakeCylinder(12.0, 30.0).Shape());
+  const TessellatedPart mesh = tessellate(part);
+  for (double t : {0.5, 1.0}) {
+    SCOPED_TRACE("t " + std::to_string(t));
+    PaintedMesh painting(mesh.mesh);
+    StrokeSample dab;
+    dab.position = painting.surface().closest_point(Vec3(-12.0, 0.3, 0.0)).point;
+    dab.radius = 2.6;
+    dab.material = 1;
+    painting.paint_stroke({0, {dab}});
+    SplitOptions options;
+    options.thickness = t;
+    PaintedPartSplit r;
+    ASSERT_NO_THROW(r = split_painted_part(part, mesh, painting, MaterialTable{}, options));
+    expect_sound(r.split, part.volume());
+    ASSERT_EQ(r.split.report.bodies.size(), 2u);
+    expect_sound(r.split, part.volume());
+    ASSERT_EQ(r.split.skin_thickness.size(), 1u);
+    EXPECT_NEAR(r.split.skin_thickness[0].median, t, 0.01 * t);
+  }
+}
+
 }  // namespace
 }  // namespace shotpaint

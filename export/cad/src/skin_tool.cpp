@@ -1,0 +1,141 @@
+// The skin tool: tried in turn, the first sound one is taken.
+//   1. The simple offset of the whole patch (fast, and right where the patch
+//      is smooth across its faces: a fillet running into a plane).
+//   2. The offset with its faces extended to their intersections (right
+//      across a crease where the simple offset's faces part or cross).
+//   3. One simple slab per face, fused. Across a convex crease (the rim of a
+//      flat bottom) the slabs overlap and the fuse keeps one skin; across a
+//      concave one they leave a notch of at most the thickness along it.
+// Sound means a valid solid whose volume is near the patch's area times the
+// thickness and whose tolerances stay far below the thickness. The simple
+// offset across a crease gives a solid BRepCheck passes but whose vertices
+// it widened to more than the thickness (0.69 mm at t = 0.5 on a bottle's
+// rim); it crosses itself and the Booleans then lose the skin.
+
+#include "skin_tool.h"
+
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepOffsetAPI_MakeThickSolid.hxx>
+#include <BRepOffset_MakeOffset.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <ShapeAnalysis_ShapeTolerance.hxx>
+#include <ShapeFix_ShapeTolerance.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <utility>
+#include <vector>
+
+#include "body_checks.h"
+
+namespace shotpaint {
+namespace {
+
+double area_of(const TopoDS_Shape& shape) {
+  GProp_GProps props;
+  BRepGProp::SurfaceProperties(shape, props);
+  return props.Mass();
+}
+
+// A tool's widest tolerance may be this share of the thickness.
+constexpr double kToleranceShare = 0.05;
+
+bool sound(const TopoDS_Shape& tool, double patch_area, double thickness) {
+  if (tool.IsNull() || !BRepCheck_Analyzer(tool).IsValid()) return false;
+  if (ShapeAnalysis_ShapeTolerance().Tolerance(tool, 1) > kToleranceShare * thickness) return false;
+  const double v = volume_of(tool), flat = patch_area * thickness;
+  return v > 0.3 * flat && v < 3.0 * flat;
+}
+
+// The tolerances of a shape's vertices and edges, to put back after an
+// offset that failed: the offsets widen them in place, on the part's own
+// sub-shapes, and the Booleans that follow would meet the widened ones.
+class Tolerances {
+ public:
+  explicit Tolerances(const TopoDS_Shape& shape) {
+    for (const TopAbs_ShapeEnum kind : {TopAbs_VERTEX, TopAbs_EDGE, TopAbs_FACE}) {
+      TopTools_IndexedMapOfShape map;
+      TopExp::MapShapes(shape, kind, map);
+      for (int i = 1; i <= map.Extent(); ++i) saved_.emplace_back(map(i), tolerance(map(i)));
+    }
+  }
+  void restore() const {
+    ShapeFix_ShapeTolerance fix;
+    for (const auto& [s, t] : saved_) fix.SetTolerance(s, t, s.ShapeType());
+  }
+
+ private:
+  static double tolerance(const TopoDS_Shape& s) {
+    switch (s.ShapeType()) {
+      case TopAbs_VERTEX:
+        return BRep_Tool::Tolerance(TopoDS::Vertex(s));
+      case TopAbs_EDGE:
+        return BRep_Tool::Tolerance(TopoDS::Edge(s));
+      default:
+        return BRep_Tool::Tolerance(TopoDS::Face(s));
+    }
+  }
+  std::vector<std::pair<TopoDS_Shape, double>> saved_;
+};
+
+TopoDS_Shape simple_offset(const TopoDS_Shape& patch, double thickness) {
+  BRepOffsetAPI_MakeThickSolid simple;
+  simple.MakeThickSolidBySimple(patch, -thickness);
+  simple.Build();
+  return simple.IsDone() ? simple.Shape() : TopoDS_Shape();
+}
+
+TopoDS_Shape joined_offset(const TopoDS_Shape& patch, double thickness, double diagonal) {
+  BRepOffset_MakeOffset joined(patch, -thickness, 1e-7 * diagonal, BRepOffset_Skin,
+                               /*Intersection=*/Standard_False, /*SelfInter=*/Standard_False,
+                               GeomAbs_Intersection, /*Thickening=*/Standard_True);
+  joined.MakeOffsetShape();
+  return joined.IsDone() ? joined.Shape() : TopoDS_Shape();
+}
+
+TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
+  std::vector<TopoDS_Shape> slabs;
+  for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Shape slab = simple_offset(e.Current(), thickness);
+    if (slab.IsNull()) return {};
+    slabs.push_back(slab);
+  }
+  if (slabs.size() < 2) return {};  // one face: the simple offset was it
+  TopTools_ListOfShape first, rest;
+  first.Append(slabs.front());
+  for (std::size_t i = 1; i < slabs.size(); ++i) rest.Append(slabs[i]);
+  BRepAlgoAPI_Fuse fuse;
+  fuse.SetArguments(first);
+  fuse.SetTools(rest);
+  fuse.SetRunParallel(false);
+  fuse.Build();
+  return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
+}
+
+}  // namespace
+
+std::optional<TopoDS_Shape> skin_tool(const TopoDS_Shape& patch, double thickness,
+                                      double diagonal) {
+  const double area = area_of(patch);
+  const Tolerances before(patch);
+  const auto attempt = [&](auto make) -> std::optional<TopoDS_Shape> {
+    try {
+      const TopoDS_Shape tool = make();
+      if (sound(tool, area, thickness)) return tool;
+    } catch (const Standard_Failure&) {
+    }
+    before.restore();
+    return std::nullopt;
+  };
+  if (auto t = attempt([&] { return simple_offset(patch, thickness); })) return t;
+  if (auto t = attempt([&] { return joined_offset(patch, thickness, diagonal); })) return t;
+  return attempt([&] { return fused_slabs(patch, thickness); });
+}
+
+}  // namespace shotpaint
