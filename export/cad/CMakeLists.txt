@@ -22,6 +22,7 @@ add_library(shotpaint_cad
   src/curve_step.cpp
   src/section_loft.cpp
   src/skin_tool.cpp
+  src/span_surface.cpp
   src/split_painted_part.cpp
 )
 target_include_directories(shotpaint_cad PUBLIC include)

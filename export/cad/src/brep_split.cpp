@@ -10,6 +10,8 @@
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepAlgoAPI_Splitter.hxx>
+#include <BRepGProp.hxx>
+#include <GProp_GProps.hxx>
 #include <BRepBuilderAPI_Copy.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
@@ -35,6 +37,8 @@
 #include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
+#include <BRepTools.hxx>
+#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -43,6 +47,7 @@
 #include "body_checks.h"
 #include "curve_edges.h"
 #include "skin_tool.h"
+#include "span_surface.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
@@ -227,27 +232,36 @@ std::string number(double v) {
 // much they may share.
 constexpr double kSumTolerance = 1e-6;
 
-Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
-                  const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
-                  const SplitOptions& o) {
+// The part with its faces split along the boundary curves, and each painted
+// material's faces.
+struct Imprinted {
+  DividedPart divided;  // the part with its closed faces cut in two
+  TopoDS_Shape split;   // the same, its faces split along the curves
+  std::map<Material, std::vector<TopoDS_Face>> patches;
+  const TopoDS_Shape& whole() const { return divided.part.impl().shape; }
+};
+
+Imprinted imprint(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                  const std::vector<SmoothBoundary>& curves, const SplitOptions& o) {
   const double diagonal = part.bounds().diagonal();
   step(o, "putting the boundary curves on the faces");
   const TriangleBvh on_mesh(mesh.mesh);
   // Closed faces cut in two first: a curve round a handle then crosses
   // ordinary edges, which imprinting and the Booleans handle far better
   // than a loop across one face's seam.
-  const DividedPart divided = divide_closed_faces(part);
-  const TopoDS_Shape& whole = divided.part.impl().shape;
+  Imprinted out{divide_closed_faces(part), {}, {}};
+  const TopoDS_Shape& whole = out.whole();
   BRepAlgoAPI_Splitter splitter;
   TopTools_ListOfShape arguments, curve_edges;
   arguments.Append(whole);
   for (std::size_t i = 0; i < curves.size(); ++i) {
-    for (const TopoDS_Edge& e : curve_on_part(part, mesh, on_mesh, curves[i], i, &divided).edges) {
+    for (const TopoDS_Edge& e :
+         curve_on_part(part, mesh, on_mesh, curves[i], i, &out.divided).edges) {
       curve_edges.Append(e);
     }
   }
   step(o, "splitting the faces along the curves");
-  TopoDS_Shape split = whole;  // boundaries all on the part's own edges: nothing to imprint
+  out.split = whole;  // boundaries all on the part's own edges: nothing to imprint
   if (!curve_edges.IsEmpty()) {
     splitter.SetArguments(arguments);
     splitter.SetTools(curve_edges);
@@ -256,39 +270,46 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     if (splitter.HasErrors()) {
       throw TopologyError("split: imprinting the curves on the faces failed");
     }
-    split = splitter.Shape();
+    out.split = splitter.Shape();
   }
 
   step(o, "finding each face's material");
   const TriangleBvh on_paint(painted.mesh);
-  mesh_lightly(split, diagonal);
-  std::map<Material, std::vector<TopoDS_Face>> patches;
-  for (TopExp_Explorer e(split, TopAbs_FACE); e.More(); e.Next()) {
+  mesh_lightly(out.split, diagonal);
+  for (TopExp_Explorer e(out.split, TopAbs_FACE); e.More(); e.Next()) {
     const TopoDS_Face& f = TopoDS::Face(e.Current());
     const Material m = material_of_face(f, painted, on_paint, 1e-2 * diagonal);
-    if (m != 0 && m < kMaterialCount) patches[m].push_back(f);
+    if (m != 0 && m < kMaterialCount) out.patches[m].push_back(f);
   }
-  if (patches.empty()) throw TopologyError("split: no face of the part came out painted");
+  if (out.patches.empty()) throw TopologyError("split: no face of the part came out painted");
+  return out;
+}
 
-  std::vector<Material> order;
-  std::vector<TopoDS_Shape> tools_of;
-  for (const auto& [m, faces] : patches) {
-    step(o, "thickening the " + materials.at(m).name + " skin");
-    BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
-    for (const TopoDS_Face& f : faces) sewing.Add(f);
-    sewing.Perform();
-    const std::optional<TopoDS_Shape> tool = skin_tool(sewing.SewedShape(), o.thickness, diagonal);
-    if (!tool) {
-      throw TopologyError("split: the " + materials.at(m).name + " region cannot be thickened by " +
-                          number(o.thickness) +
-                          " (the part is too curved or too thin under it there); a thinner skin, "
-                          "or a region that stays off sharp edges, can be");
-    }
-    order.push_back(m);
-    tools_of.push_back(*tool);
-  }
+double area_of(const TopoDS_Shape& shape) {
+  GProp_GProps props;
+  BRepGProp::SurfaceProperties(shape, props);
+  return props.Mass();
+}
 
-  step(o, "cutting the skins out of the part");
+TopoDS_Shape sewn(const std::vector<TopoDS_Face>& faces, double diagonal) {
+  BRepBuilderAPI_Sewing sewing(1e-6 * diagonal);
+  for (const TopoDS_Face& f : faces) sewing.Add(f);
+  sewing.Perform();
+  return sewing.SewedShape();
+}
+
+// What the tools take out of the imprinted part: one list of solids per
+// tool, and the rest. `what` names the tools in messages ("skins", "caps").
+// A piece inside several tools is an error unless `first_takes_shared`,
+// when it goes to the first of them (as if the tools cut in turn).
+struct TakenOut {
+  std::vector<std::vector<TopoDS_Shape>> taken;
+  std::vector<TopoDS_Shape> rest;
+};
+TakenOut take_out(const BrepPart& part, const Imprinted& imprinted,
+                  const std::vector<TopoDS_Shape>& tools_of, const std::vector<Material>& order,
+                  const MaterialTable& materials, const std::string& what,
+                  bool first_takes_shared) {
   // Tries, in turn:
   //   0. one fuse against the part with its closed faces divided, not yet
   //      imprinted (a third of the time of a fuse against the imprinted
@@ -302,16 +323,15 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   // so that what they share stays shared. (OCCT's non-destructive mode lost
   // the skins of a band round the handle; fusing copies of the undivided
   // part made try 0 as slow as try 1.)
-  std::vector<TopoDS_Shape> spare_pieces = {split};
+  std::vector<TopoDS_Shape> spare_pieces = {imprinted.split};
   spare_pieces.insert(spare_pieces.end(), tools_of.begin(), tools_of.end());
   const TopoDS_Compound originals = compound_of(spare_pieces);
   const double part_volume = part.volume();
-  std::vector<TopoDS_Shape> substrate;
-  std::vector<std::vector<TopoDS_Shape>> skins;
+  TakenOut out;
   for (int attempt = 0; attempt < 3; ++attempt) {
-    substrate.clear();
-    skins.assign(order.size(), {});
-    TopoDS_Shape against = whole;
+    out.rest.clear();
+    out.taken.assign(order.size(), {});
+    TopoDS_Shape against = imprinted.whole();
     std::vector<TopoDS_Shape> tools = tools_of;
     if (attempt > 0) {
       tools.clear();
@@ -326,54 +346,150 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
       }
     }
     if (attempt < 2) {
-      for (const FusedPiece& piece : fuse_pieces(against, tools, 0.0, "cuts out the skins")) {
-        if (piece.tools.size() > 1) {
+      for (const FusedPiece& piece : fuse_pieces(against, tools, 0.0, "cuts out the " + what)) {
+        if (piece.tools.size() > 1 && !first_takes_shared) {
           throw TopologyError("split: the " + materials.at(order[piece.tools[0]]).name + " and " +
-                              materials.at(order[piece.tools[1]]).name +
-                              " skins overlap "
+                              materials.at(order[piece.tools[1]]).name + " " + what +
+                              " overlap "
                               "(thinner skins, or regions further apart, would keep them apart)");
         }
-        (piece.tools.empty() ? substrate : skins[piece.tools[0]]).push_back(piece.solid);
+        (piece.tools.empty() ? out.rest : out.taken[piece.tools[0]]).push_back(piece.solid);
       }
     } else {
       TopoDS_Shape rest = against;
       for (std::size_t k = 0; k < tools.size(); ++k) {
-        BRepAlgoAPI_Common skin(against, tools[k]);
+        BRepAlgoAPI_Common common(first_takes_shared ? rest : against, tools[k]);
         BRepAlgoAPI_Cut cut(rest, tools[k]);
-        if (skin.HasErrors() || cut.HasErrors()) {
-          throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name +
-                              " skin failed");
+        if (common.HasErrors() || cut.HasErrors()) {
+          throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name + " " +
+                              what + " failed");
         }
-        skins[k] = solids_with_volume(skin.Shape(), part_volume);
+        out.taken[k] = solids_with_volume(common.Shape(), part_volume);
         rest = cut.Shape();
       }
-      substrate = solids_with_volume(rest, part_volume);
+      out.rest = solids_with_volume(rest, part_volume);
     }
     double sum = 0.0;
-    for (const TopoDS_Shape& x : substrate) sum += volume_of(x);
-    for (const auto& list : skins) {
+    for (const TopoDS_Shape& x : out.rest) sum += volume_of(x);
+    for (const auto& list : out.taken) {
       for (const TopoDS_Shape& x : list) sum += volume_of(x);
     }
     const bool complete =
-        !substrate.empty() &&
-        std::none_of(skins.begin(), skins.end(), [](const auto& k) { return k.empty(); });
+        !out.rest.empty() &&
+        std::none_of(out.taken.begin(), out.taken.end(), [](const auto& k) { return k.empty(); });
     if (complete && std::abs(sum - part_volume) <= kRoughVolume * part_volume) break;
   }
+  return out;
+}
 
+Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                  const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
+                  const SplitOptions& o) {
+  const double diagonal = part.bounds().diagonal();
+  Imprinted imprinted = imprint(part, mesh, painted, curves, o);
+  std::vector<Material> order;
+  std::vector<TopoDS_Shape> tools_of;
+  for (const auto& [m, faces] : imprinted.patches) {
+    step(o, "thickening the " + materials.at(m).name + " skin");
+    const std::optional<TopoDS_Shape> tool = skin_tool(sewn(faces, diagonal), o.thickness, diagonal);
+    if (!tool) {
+      throw TopologyError("split: the " + materials.at(m).name + " region cannot be thickened by " +
+                          number(o.thickness) +
+                          " (the part is too curved or too thin under it there); a thinner skin, "
+                          "or a region that stays off sharp edges, can be");
+    }
+    order.push_back(m);
+    tools_of.push_back(*tool);
+  }
+
+  step(o, "cutting the skins out of the part");
+  const TakenOut cut = take_out(part, imprinted, tools_of, order, materials, "skins", false);
   Pieces out;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Material m = order[k];
-    if (skins[k].empty()) {
+    if (cut.taken[k].empty()) {
       throw TopologyError("split: the " + materials.at(m).name + " skin came out empty");
     }
     step(o, "measuring the " + materials.at(m).name + " skin's thickness");
-    const TopoDS_Compound skin = compound_of(skins[k]);
-    const std::vector<TopoDS_Shape> patch(patches[m].begin(), patches[m].end());
+    const TopoDS_Compound skin = compound_of(cut.taken[k]);
+    const std::vector<TopoDS_Shape> patch(imprinted.patches[m].begin(),
+                                          imprinted.patches[m].end());
     const ThicknessSamples t = skin_thickness(skin, patch, o.thickness);
     out.thickness.push_back({materials.at(m).name, t.values.size(), t.min, t.median, t.max});
-    add_bodies(out, skins[k], materials, m, materials.at(m).name + " skin");
+    add_bodies(out, cut.taken[k], materials, m, materials.at(m).name + " skin");
   }
-  put_substrate_first(out, compound_of(substrate), materials, "after the skins");
+  put_substrate_first(out, compound_of(cut.rest), materials, "after the skins");
+  return out;
+}
+
+// Cut mode with spanning surfaces: a surface across every loop of the
+// regions' borders (span_surface.h), reaching past the loop all round; the
+// part split by all of them at once, and each piece given the material
+// painted on most of its share of the part's surface. A cap painted on an
+// end is cut off where the surface across its border crosses the part, a
+// band's slice between its two loops.
+Pieces span_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                  const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
+                  const SplitOptions& o) {
+  const double diagonal = part.bounds().diagonal();
+  step(o, "spanning each region's border");
+  const TriangleBvh on_mesh(mesh.mesh);
+  std::vector<std::vector<Vec3>> on_part;
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    on_part.push_back(curve_points_on_part(part, mesh, on_mesh, curves[i], i));
+  }
+  const std::vector<std::vector<Vec3>> loops = border_loops(curves, on_part, diagonal);
+  TopTools_ListOfShape arguments, spans;
+  arguments.Append(part.impl().shape);
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    spans.Append(span_face(loops[k], diagonal, "border loop " + std::to_string(k)));
+  }
+  step(o, "cutting the part along the spanning surfaces");
+  BRepAlgoAPI_Splitter splitter;
+  splitter.SetArguments(arguments);
+  splitter.SetTools(spans);
+  splitter.SetRunParallel(false);
+  splitter.Build();
+  if (splitter.HasErrors()) {
+    throw TopologyError("split: the Boolean that cuts along the spanning surfaces failed");
+  }
+  if (std::getenv("SP_DUMP")) {
+    std::vector<TopoDS_Shape> sp(spans.begin(), spans.end());
+    BRepTools::Write(compound_of(sp), "/tmp/dump_spans.brep");
+    BRepTools::Write(splitter.Shape(), "/tmp/dump_pieces.brep");
+    BRepTools::Write(part.impl().shape, "/tmp/dump_part.brep");
+  }
+  step(o, "finding each piece's material");
+  const std::vector<TopoDS_Shape> pieces = solids_with_volume(splitter.Shape(), part.volume());
+  mesh_lightly(splitter.Shape(), diagonal);
+  const TriangleBvh on_paint(painted.mesh);
+  std::map<Material, std::vector<TopoDS_Shape>> by_material;
+  for (const TopoDS_Shape& piece : pieces) {
+    std::map<Material, double> votes;
+    for (TopExp_Explorer e(piece, TopAbs_FACE); e.More(); e.Next()) {
+      const TopoDS_Face& f = TopoDS::Face(e.Current());
+      const Material m = material_of_face(f, painted, on_paint, 1e-2 * diagonal);
+      if (m < kMaterialCount) votes[m] += area_of(f);  // the spans are on no material
+    }
+    Material best = 0;
+    double most = 0.0;
+    for (const auto& [m, v] : votes) {
+      if (v > most) most = v, best = m;
+    }
+    by_material[best].push_back(piece);
+  }
+  Pieces out;
+  const std::array<double, kMaterialCount> painted_area = leaf_material_areas(painted);
+  for (Material m = 1; m < kMaterialCount; ++m) {
+    if (!(painted_area[m] > 0.0)) continue;
+    if (by_material[m].empty()) {
+      throw TopologyError("split: the surfaces spanning the " + materials.at(m).name +
+                          " region's border cut nothing off the part (a region lying flat on "
+                          "a face is its own span: sweep it, --surface sweep, or use skin mode)");
+    }
+    add_bodies(out, by_material[m], materials, m, materials.at(m).name + " (cut)");
+  }
+  put_substrate_first(out, compound_of(by_material[0]), materials, "outside the cuts");
   return out;
 }
 
@@ -460,20 +576,30 @@ void require_cut_across(const TriangleBvh& surface, const std::vector<Vec3>& poi
   }
 }
 
-Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
-                 const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
-                 const SplitOptions& o) {
-  const double diagonal = part.bounds().diagonal();
-  const TriangleBvh on_mesh(mesh.mesh);
-  step(o, "sweeping the cutting surfaces");
+// One closed boundary's sweep: its region, its points on the part and the
+// direction it is swept along.
+struct Sweep {
+  Material material;
+  std::vector<Vec3> points;
+  Vec3 direction;
+  std::string name;
+};
+
+// Every boundary's sweep, before any is built. Throws InvalidInputError
+// where a sweep cannot cut the region off: an open boundary, a region
+// facing no one way, a sweep sliding along the surface.
+std::vector<Sweep> plan_sweeps(const BrepPart& part, const TessellatedPart& mesh,
+                               const TriangleBvh& on_mesh, const LeafMesh& painted,
+                               const std::vector<SmoothBoundary>& curves,
+                               const MaterialTable& materials, const SplitOptions& o) {
   const std::array<double, kMaterialCount> areas = leaf_material_areas(painted);
-  std::map<Material, std::vector<TopoDS_Shape>> cutters;
+  std::vector<Sweep> out;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const SmoothBoundary& c = curves[i];
     const std::string name = "curve " + std::to_string(i);
     if (!c.traced.closed) {
-      throw InvalidInputError("split: cut-through needs closed boundaries; " + name +
-                              " ends where three materials meet");
+      throw InvalidInputError("split: a sweep needs closed boundaries; " + name +
+                              " ends where three materials meet (--surface span cuts along it)");
     }
     Vec3 d = o.direction;
     if (!(d.norm() > 0.0)) {
@@ -483,15 +609,26 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
       const double area = 2.0 * areas[c.traced.left];
       if (!(sum.norm() > kLeastMeanNormal * area)) {
         throw InvalidInputError("split: the " + materials.at(c.traced.left).name +
-                                " region wraps round the part, so it faces no one way to cut "
-                                "along; give --direction, or use skin mode");
+                                " region wraps round the part, so it faces no one way to sweep "
+                                "along; give --direction, or --surface span, or use skin mode");
       }
       d = sum;
     }
     d.normalize();
-    const std::vector<Vec3> points = curve_points_on_part(part, mesh, on_mesh, c, i);
+    std::vector<Vec3> points = curve_points_on_part(part, mesh, on_mesh, c, i);
     require_cut_across(on_mesh, points, d, name);
-    cutters[c.traced.left].push_back(sweep_cutter(points, d, diagonal, name));
+    out.push_back({c.traced.left, std::move(points), d, name});
+  }
+  return out;
+}
+
+Pieces sweep_split(const BrepPart& part, const std::vector<Sweep>& sweeps,
+                   const MaterialTable& materials, const SplitOptions& o) {
+  const double diagonal = part.bounds().diagonal();
+  step(o, "sweeping the cutting surfaces");
+  std::map<Material, std::vector<TopoDS_Shape>> cutters;
+  for (const Sweep& s : sweeps) {
+    cutters[s.material].push_back(sweep_cutter(s.points, s.direction, diagonal, s.name));
   }
   // All cutters in one general fuse; a piece inside several goes to the
   // lowest material, as if the materials were cut out in turn.
@@ -525,6 +662,45 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
   const TopoDS_Compound substrate = compound_of(rest);
   put_substrate_first(out, substrate, materials, "outside the cuts");
   return out;
+}
+
+// An error's text without the "split: " every split message starts with.
+std::string reason(const std::exception& e) {
+  const std::string text = e.what();
+  return text.rfind("split: ", 0) == 0 ? text.substr(7) : text;
+}
+
+// Cut mode: the sweep or the span as asked; automatically, the sweep where
+// it can cut every region off (it keeps the region's side walls straight
+// along one direction, as a mold opens) and the span where it cannot.
+Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
+                 const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
+                 const SplitOptions& o) {
+  if (o.surface == CutSurface::kSpan) return span_split(part, mesh, painted, curves, materials, o);
+  const TriangleBvh on_mesh(mesh.mesh);
+  if (o.surface == CutSurface::kSweep) {
+    return sweep_split(part, plan_sweeps(part, mesh, on_mesh, painted, curves, materials, o),
+                       materials, o);
+  }
+  std::vector<Sweep> sweeps;
+  try {
+    sweeps = plan_sweeps(part, mesh, on_mesh, painted, curves, materials, o);
+  } catch (const InvalidInputError& e) {
+    step(o, "no sweep will do (" + reason(e) + "): spanning each region's border instead");
+    return span_split(part, mesh, painted, curves, materials, o);
+  }
+  try {
+    return sweep_split(part, sweeps, materials, o);
+  } catch (const TopologyError& sweep_failed) {
+    step(o, "the sweep failed (" + reason(sweep_failed) +
+                "): spanning each region's border instead");
+    try {
+      return span_split(part, mesh, painted, curves, materials, o);
+    } catch (const Error& e) {
+      throw TopologyError(std::string(sweep_failed.what()) +
+                          "; and spanning the borders instead failed too: " + reason(e));
+    }
+  }
 }
 
 }  // namespace

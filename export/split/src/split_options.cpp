@@ -9,6 +9,7 @@ namespace shotpaint {
 namespace {
 
 constexpr SplitMode kModes[] = {SplitMode::kSkin, SplitMode::kCut};
+constexpr CutSurface kSurfaces[] = {CutSurface::kAuto, CutSurface::kSweep, CutSurface::kSpan};
 
 std::string number(double v) {
   char buffer[64];
@@ -45,6 +46,33 @@ SplitMode parse_split_mode(std::string_view text, const std::string& what) {
   throw InvalidInputError(what + ": \"" + std::string(text) + "\" is neither skin nor cut");
 }
 
+std::string cut_surface_name(CutSurface surface) {
+  switch (surface) {
+    case CutSurface::kAuto:
+      return "auto";
+    case CutSurface::kSweep:
+      return "sweep";
+    case CutSurface::kSpan:
+      return "span";
+  }
+  throw InvalidInputError("unknown cut surface " + std::to_string(static_cast<int>(surface)));
+}
+
+std::vector<std::string> cut_surface_names() {
+  std::vector<std::string> names;
+  for (CutSurface s : kSurfaces) names.push_back(cut_surface_name(s));
+  return names;
+}
+
+CutSurface parse_cut_surface(std::string_view text, const std::string& what) {
+  std::string all;
+  for (CutSurface s : kSurfaces) {
+    if (text == cut_surface_name(s)) return s;
+    all += (all.empty() ? "" : ", ") + cut_surface_name(s);
+  }
+  throw InvalidInputError(what + ": \"" + std::string(text) + "\" is not one of " + all);
+}
+
 void check_thickness(double thickness, const std::string& what) {
   if (!(thickness > 0.0) || !std::isfinite(thickness)) {
     throw InvalidInputError(what + ": the skin thickness must be a positive, finite length, got " +
@@ -72,6 +100,7 @@ Vec3 user_direction(const Vec3& direction, const std::string& what) {
 
 void check_split_options(const SplitOptions& options, const Box3& part, const std::string& what) {
   split_mode_name(options.mode);  // throws for a value outside the enum
+  cut_surface_name(options.surface);
   check_thickness(options.thickness, what);
   if (options.mode == SplitMode::kSkin) check_skin_fits(options.thickness, part, what);
   if (!options.direction.allFinite()) {

@@ -10,16 +10,28 @@ Vec3 force_at(const ToolSweep& sweep, const Vec3& p) {
   return f;
 }
 
+// A leaf faces the force when its normal is turned from it by less than 90
+// degrees plus this margin's angle (its sine). The paper's test is F.n > 0;
+// on a CAD part a side meeting a painted end at a right angle then has F.n
+// = 0 to within rounding, and whether each leaf of it passed was the sign
+// of that rounding: a dab over the end of a cylinder painted its side in
+// rags (boundary 1 to 7 mm from the tool's). Faces turned further away (the
+// back of a thin wall, F.n near -1) still do not pass.
+constexpr double kSideSlack = 0.0871557427;  // sin(5 degrees)
+
 bool passes_rule(const SubdivisionForest& forest, NodeId leaf, const ToolSweep& sweep) {
   const auto c = forest.corners(leaf);
   if (!sweep.tool.contains(c[0]) || !sweep.tool.contains(c[1]) || !sweep.tool.contains(c[2])) {
     return false;
   }
-  // Same sign test as the unit normal's, without its square root or a second
-  // fetch of the corners.
+  // The unit normal's test, without square roots or a second fetch of the
+  // corners: n.f > -s |n| |f|.
   const Vec3 centroid = (c[0] + c[1] + c[2]) / 3.0;
   const Vec3 area_normal = (c[1] - c[0]).cross(c[2] - c[0]);
-  return area_normal.dot(force_at(sweep, centroid)) > 0.0;
+  const Vec3 f = force_at(sweep, centroid);
+  const double d = area_normal.dot(f);
+  return d > 0.0 ||
+         d * d < kSideSlack * kSideSlack * area_normal.squaredNorm() * f.squaredNorm();
 }
 
 }  // namespace

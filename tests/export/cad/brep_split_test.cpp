@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <BRepAdaptor_Curve.hxx>
+#include <BRepAlgoAPI_Common.hxx>
 #include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
+#include "body_checks.h"
 #include "export/export_test_support.h"
 #include "occt_part.h"
 #include "shotpaint/export/cad/split_painted_part.h"
@@ -223,11 +226,12 @@ TEST(BrepSplit, SkinUnderAWholeFaceOfABox) {
   EXPECT_NEAR(r.report.bodies[1].volume, 40.0 * 20.0 * 1.5, 1e-6);
 }
 
-TEST(BrepSplit, ABandCannotBeCutThrough) {
+TEST(BrepSplit, ABandCannotBeSweptThrough) {
   const PaintedBrush b = paint_ring(4.0);
   MaterialTable materials;
   SplitOptions options;
   options.mode = SplitMode::kCut;
+  options.surface = CutSurface::kSweep;
   // No direction: the band's normals cancel out.
   EXPECT_NE(test::message_of([&] {
               split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
@@ -239,6 +243,39 @@ TEST(BrepSplit, ABandCannotBeCutThrough) {
               split_part(b.part, b.mesh, b.leaves, b.curves, materials, options);
             }).find("would run along the part's surface"),
             std::string::npos);
+}
+
+// The band's slice of the handle: between the surfaces spanning its two
+// loops, three bodies in all. The same whether asked for or chosen because
+// no sweep will do.
+TEST(BrepSplit, ABandIsCutThroughBySurfacesSpanningItsLoops) {
+  const PaintedBrush b = paint_ring(4.0);
+  ASSERT_EQ(b.curves.size(), 2u);
+  MaterialTable materials;
+  std::vector<double> slice;
+  for (CutSurface surface : {CutSurface::kSpan, CutSurface::kAuto}) {
+    SCOPED_TRACE(cut_surface_name(surface));
+    SplitOptions options;
+    options.mode = SplitMode::kCut;
+    options.surface = surface;
+    std::vector<std::string> steps;
+    options.on_step = [&](const std::string& s) { steps.push_back(s); };
+    BrepSplitResult r;
+    ASSERT_NO_THROW(r = split_part(b.part, b.mesh, b.leaves, b.curves, materials, options));
+    expect_sound(r, b.part.volume());
+    ASSERT_EQ(r.report.bodies.size(), 3u);
+    EXPECT_EQ(r.report.bodies[2].name, "Paint 1 (cut)");
+    slice.push_back(r.report.bodies[2].volume);
+    // The slice is the handle between the loops: about the band's width
+    // (twice the brush radius, 8) times the section (9 x 6.6 ellipse).
+    EXPECT_GT(slice.back(), 0.5 * 8.0 * M_PI * 9.0 * 6.6);
+    EXPECT_LT(slice.back(), 2.0 * 8.0 * M_PI * 9.0 * 6.6);
+    const bool said = std::any_of(steps.begin(), steps.end(), [](const std::string& s) {
+      return s.find("spanning each region's border instead") != std::string::npos;
+    });
+    EXPECT_EQ(said, surface == CutSurface::kAuto);
+  }
+  EXPECT_NEAR(slice[0], slice[1], 1e-9 * slice[0]);
 }
 
 TEST(BrepSplit, CutThroughAlongTheVertical) {
@@ -343,6 +380,83 @@ TEST(BrepSplit, SkinOverASharpRim) {
     ASSERT_EQ(r.split.skin_thickness.size(), 1u);
     EXPECT_NEAR(r.split.skin_thickness[0].median, t, 0.01 * t);
   }
+}
+
+// The painted end of the filleted cylinder cut off: the sweep along the
+// end's normal would slide down the side, so the cut is made by the plane
+// across the border (chosen automatically, and the same when asked for).
+// The cap is the part above that plane: measured here by a Boolean with a
+// box above the border's mean height.
+class CutOffEnd : public ::testing::TestWithParam<double> {};
+
+TEST_P(CutOffEnd, ByTheSurfaceSpanningItsBorder) {
+  const double radius = GetParam();
+  const BrepPart part = filleted_cylinder();
+  const TessellatedPart mesh = tessellate(part);
+  PaintedMesh painting(mesh.mesh);
+  StrokeSample dab;
+  dab.position = painting.surface().closest_point(Vec3(0.0, 0.0, 85.0)).point;
+  dab.radius = radius;
+  dab.material = 1;
+  painting.paint_stroke({0, {dab}});
+  for (CutSurface surface : {CutSurface::kAuto, CutSurface::kSpan}) {
+    SCOPED_TRACE(cut_surface_name(surface));
+    SplitOptions options;
+    options.mode = SplitMode::kCut;
+    options.surface = surface;
+    PaintedPartSplit r;
+    ASSERT_NO_THROW(r = split_painted_part(part, mesh, painting, MaterialTable{}, options));
+    expect_sound(r.split, part.volume());
+    ASSERT_EQ(r.split.report.bodies.size(), 2u);
+    EXPECT_EQ(r.split.report.bodies[1].name, "Paint 1 (cut)");
+    ASSERT_EQ(r.boundaries.curves.size(), 1u);
+    double z = 0.0;
+    for (const Vec3& x : r.boundaries.curves[0].points) z += x.z();
+    z /= double(r.boundaries.curves[0].points.size());
+    BRepAlgoAPI_Common above(part.impl().shape,
+                             BRepPrimAPI_MakeBox(gp_Pnt(-20, -20, z), gp_Pnt(20, 20, 90)).Shape());
+    ASSERT_FALSE(above.HasErrors());
+    const double cap = volume_of(above.Shape());
+    std::printf("  R %.0f: border at z %.3f, cap %.3f, part above it %.3f\n", radius, z,
+                r.split.report.bodies[1].volume, cap);
+    EXPECT_NEAR(r.split.report.bodies[1].volume, cap, 0.01 * cap);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Radii, CutOffEnd, ::testing::Values(12.0, 14.0, 18.0),
+                         [](const auto& info) { return "R" + std::to_string(int(info.param)); });
+
+// A dab on the side of the filleted cylinder: its border is a saddle-shaped
+// loop, spanned by the quadratic patch fitted to it, which cuts a lens off
+// the side.
+TEST(BrepSplit, ADabOnACurvedSideIsCutOffByAPatchAcrossItsBorder) {
+  const BrepPart part = filleted_cylinder();
+  const TessellatedPart mesh = tessellate(part);
+  PaintedMesh painting(mesh.mesh);
+  StrokeSample dab;
+  dab.position = painting.surface().closest_point(Vec3(12.0, 0.0, 40.0)).point;
+  dab.radius = 7.0;
+  dab.material = 1;
+  painting.paint_stroke({0, {dab}});
+  SplitOptions options;
+  options.mode = SplitMode::kCut;
+  options.surface = CutSurface::kSpan;
+  PaintedPartSplit r;
+  ASSERT_NO_THROW(r = split_painted_part(part, mesh, painting, MaterialTable{}, options));
+  expect_sound(r.split, part.volume());
+  ASSERT_EQ(r.split.report.bodies.size(), 2u);
+  // The lens lies inside the dab's sphere, beyond the loop's nearest point
+  // to the axis.
+  const double lens = r.split.report.bodies[1].volume;
+  double nearest = 10.0;
+  for (const Vec3& x : r.boundaries.curves.at(0).points) nearest = std::min(nearest, x.x());
+  std::printf("  lens %.3f, loop comes to x = %.3f\n", lens, nearest);
+  EXPECT_GT(lens, 0.0);
+  EXPECT_LT(lens, 4.0 / 3.0 * M_PI * 7.0 * 7.0 * 7.0);
+  BRepAlgoAPI_Common beyond(part.impl().shape,
+                            BRepPrimAPI_MakeBox(gp_Pnt(nearest, -20, 0), gp_Pnt(20, 20, 90)).Shape());
+  ASSERT_FALSE(beyond.HasErrors());
+  EXPECT_LT(lens, volume_of(beyond.Shape()));
 }
 
 }  // namespace

@@ -49,6 +49,25 @@ TEST(SplitMode, AnythingElseIsRefusedByTheCallersName) {
   EXPECT_THROW(split_mode_name(static_cast<SplitMode>(7)), InvalidInputError);
 }
 
+TEST(CutSurface, NamesReadBackAsTheirSurfacesAndAutoIsTheDefault) {
+  EXPECT_EQ(cut_surface_names(), (std::vector<std::string>{"auto", "sweep", "span"}));
+  for (const std::string& name : cut_surface_names()) {
+    EXPECT_EQ(cut_surface_name(parse_cut_surface(name)), name);
+  }
+  EXPECT_EQ(parse_cut_surface("span"), CutSurface::kSpan);
+  EXPECT_EQ(SplitOptions{}.surface, CutSurface::kAuto);
+}
+
+TEST(CutSurface, AnythingElseIsRefusedWithTheChoices) {
+  for (const char* bad : {"plate", "", "Span", "sweep "}) {
+    const std::string m = refusal([&] { parse_cut_surface(bad, "--surface"); });
+    EXPECT_EQ(m, "--surface: \"" + std::string(bad) + "\" is not one of auto, sweep, span");
+  }
+  SplitOptions o;
+  o.surface = static_cast<CutSurface>(9);
+  EXPECT_THROW(check_split_options(o, box(10, 10, 10), "split"), InvalidInputError);
+}
+
 TEST(SplitThickness, OnlyPositiveFiniteLengths) {
   for (double t : {1e-9, 0.5, 1.5, 100.0}) EXPECT_NO_THROW(check_thickness(t, "thickness")) << t;
   for (double t : {0.0, -1.0, -0.0, std::nan(""), std::numeric_limits<double>::infinity()}) {

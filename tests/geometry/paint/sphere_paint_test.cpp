@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "geometry/paint_test_meshes.h"
 #include "shotpaint/geometry/paint/painted_mesh.h"
 
@@ -33,6 +35,26 @@ TEST(SpherePaint, ForceRuleKeepsTheFarSideOfAThinPlateClean) {
   const double top = area_where(plate, 1, [&](NodeId l) { return f.normal(l).z() > 0.5; });
   const double bottom = area_where(plate, 1, [&](NodeId l) { return f.normal(l).z() < -0.5; });
   EXPECT_GT(top, 0.8 * M_PI * r * r * 0.81);
+  EXPECT_EQ(bottom, 0.0);
+}
+
+// The sides of a post below a dab centred on its top (as on every CAD part's
+// end) are at a right angle to the force, F.n = 0: they are painted where
+// the sphere holds them, not left to the sign of a rounding error. Faces
+// turned away (the bottom) still are not.
+TEST(SpherePaint, FacesAtARightAngleToTheForceArePaintedInsideTheSphere) {
+  const double r = 3.0;
+  PaintedMesh post(test::box(Vec3(-2, -2, -5), Vec3(2, 2, 5)));
+  post.paint_stroke(dab(Vec3(0, 0, 5), r, 1));
+  const SubdivisionForest& f = post.forest();
+  const double sides = area_where(post, 1, [&](NodeId l) { return std::abs(f.normal(l).z()) < 0.01; });
+  const double bottom = area_where(post, 1, [&](NodeId l) { return f.normal(l).z() < -0.5; });
+  // Each side inside the sphere: a half disc of radius sqrt(r^2 - 2^2) = rho
+  // cut to |x| <= 2, of area 2 (sqrt(rho^2 - 4) + rho^2 / 2 asin(2 / rho)).
+  const double rho2 = r * r - 4.0, rho = std::sqrt(rho2);
+  const double each = 2.0 * (std::sqrt(rho2 - 4.0) + 0.5 * rho2 * std::asin(2.0 / rho));
+  EXPECT_GT(sides, 0.7 * 4.0 * each);
+  EXPECT_LT(sides, 4.0 * each);
   EXPECT_EQ(bottom, 0.0);
 }
 

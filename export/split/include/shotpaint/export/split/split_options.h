@@ -19,6 +19,13 @@ enum class SplitMode {
   kCut,   // cut-through: a cutting surface swept from each boundary curve
 };
 
+// Cut mode: the surface each painted region is cut off the part with.
+enum class CutSurface {
+  kAuto,   // the sweep where it cuts across the region's boundary, else the span
+  kSweep,  // each closed boundary swept along a direction
+  kSpan,   // a smooth surface spanning each of the region's boundary loops
+};
+
 struct SplitOptions {
   SplitMode mode = SplitMode::kSkin;
   // Skin thickness in model units: > 0, finite, thinner than the part.
@@ -27,6 +34,8 @@ struct SplitOptions {
   // Cut mode: the direction each boundary is swept along; zero means each
   // region's area-weighted mean normal.
   Vec3 direction = Vec3::Zero();
+  // Cut mode: the cutting surface.
+  CutSurface surface = CutSurface::kAuto;
   // Progress: called with each step's name as the step starts. An exception
   // it throws (the user cancelled) stops the split and reaches the caller.
   std::function<void(const std::string&)> on_step;
@@ -39,6 +48,12 @@ SplitMode parse_split_mode(std::string_view text, const std::string& what = "mod
 std::string split_mode_name(SplitMode mode);
 // Every mode's name, in enum order, for option lists.
 std::vector<std::string> split_mode_names();
+
+// "auto", "sweep" or "span"; throws InvalidInputError `<what>: "<text>" is
+// not one of auto, sweep, span` for anything else.
+CutSurface parse_cut_surface(std::string_view text, const std::string& what = "surface");
+std::string cut_surface_name(CutSurface surface);
+std::vector<std::string> cut_surface_names();  // in enum order
 
 // Throws InvalidInputError `<what>: ...` unless the thickness is a positive,
 // finite length.

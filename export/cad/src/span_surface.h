@@ -1,0 +1,30 @@
+// Inside the B-rep translation units only: the surfaces that cut a painted
+// region off the part along its border (cut mode, --surface span).
+#pragma once
+
+#include <TopoDS_Face.hxx>
+#include <string>
+#include <vector>
+
+#include "shotpaint/geometry/boundary/boundary_curves.h"
+
+namespace shotpaint {
+
+// The closed loops a painting's borders make, as points on the part
+// (`on_part[i]` is curves[i]'s points on the part's faces): every closed
+// curve once, and for each region the open curves round it (ending where
+// three materials meet) chained end to end. Throws TopologyError when a
+// region's open curves do not chain into loops.
+std::vector<std::vector<Vec3>> border_loops(const std::vector<SmoothBoundary>& curves,
+                                            const std::vector<std::vector<Vec3>>& on_part,
+                                            double diagonal);
+
+// A face spanning `loop` and reaching past it all round, so that it cuts
+// through the part's surface near the loop: a disc of the loop's plane where
+// the loop lies within 2 % of its size of one, else a quadratic patch
+// fitted to the loop's heights over that plane. Throws TopologyError naming
+// `name` when the loop strays from the patch by more than a quarter of its
+// size (it is too twisted for one smooth surface).
+TopoDS_Face span_face(const std::vector<Vec3>& loop, double diagonal, const std::string& name);
+
+}  // namespace shotpaint
