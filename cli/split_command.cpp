@@ -27,7 +27,7 @@ namespace {
 
 struct SplitArgs {
   std::string input, paint, strokes, output, three_mf, stl_dir, report, materials;
-  std::string mode = "skin", thickness = "1.5", direction, deflection;
+  std::string mode = "skin", thickness = "1.5", direction, deflection, surface = "auto";
 };
 
 Vec3 parse_direction(const std::string& text) {
@@ -112,6 +112,7 @@ void run_split(const SplitArgs& a) {
   }
   SplitOptions options;
   options.mode = parse_split_mode(a.mode, "--mode");
+  options.surface = parse_cut_surface(a.surface, "--surface");
   options.thickness = parse_number("--thickness", a.thickness);
   check_thickness(options.thickness, "--thickness");
   if (!a.direction.empty()) options.direction = parse_direction(a.direction);
@@ -199,6 +200,11 @@ void add_split_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--direction", args->direction,
                   "Cut mode: sweep direction x,y,z (default: each region's mean normal)");
+  cmd->add_option("--surface", args->surface,
+                  "Cut mode: sweep (each boundary swept along the direction), span (a plane or "
+                  "smooth patch across each loop of the borders: an end cut off, a band's "
+                  "slice; CAD parts only), auto (the sweep where it can cut, else the span)")
+      ->capture_default_str();
   cmd->add_option(
          "-o,--output", args->output,
          "The bodies: STEP (.step/.stp) or IGES (.iges/.igs) for a CAD part, 3MF for a mesh")

@@ -105,6 +105,18 @@ class PaintedPart:
         _notify(obj, "restore")
 
 
+def add_cut_surface(obj):
+    """The CutSurface property (auto, sweep, span), on parts made before it
+    existed too."""
+    if "CutSurface" in obj.PropertiesList:
+        return
+    obj.addProperty("App::PropertyEnumeration", "CutSurface", "Shotpaint",
+                    "The cut's surface: sweep (the boundary swept along the direction), span "
+                    "(a plane or smooth patch across each border loop: an end cut off), auto "
+                    "(the sweep where it can cut, else the span)")
+    obj.CutSurface = list(shotpaint.CUT_SURFACES)
+
+
 def _add_properties(obj):
     group = "Shotpaint"
     obj.addProperty("App::PropertyLink", "Source", group, "The object the painting was made from")
@@ -124,6 +136,7 @@ def _add_properties(obj):
     obj.addProperty("App::PropertyLength", "SkinThickness", group, "The skin's thickness")
     obj.addProperty("App::PropertyVector", "CutDirection", group,
                     "The cut's sweep direction; zero: each region's mean normal")
+    add_cut_surface(obj)
     obj.addProperty("App::PropertyString", "SplitReport", group, "The last split's checks (JSON)")
     obj.addProperty("App::PropertyLink", "BoundaryGroup", group, "The boundary wires")
     obj.addProperty("App::PropertyLink", "BodyGroup", group, "The split bodies")

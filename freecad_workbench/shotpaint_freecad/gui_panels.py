@@ -307,6 +307,14 @@ class SplitPanel(_Panel):
         self.direction = QtWidgets.QComboBox()
         self.direction.addItems([label for label, _ in DIRECTIONS])
         form.addRow("Cut direction", self.direction)
+        self.surface = QtWidgets.QComboBox()
+        self.surface.addItems(list(results.CUT_SURFACES))
+        self.surface.setCurrentText(getattr(obj, "CutSurface", "auto"))
+        self.surface.setToolTip("sweep: each boundary swept along the cut direction; span: a "
+                                "plane or smooth patch across each border loop (an end cut "
+                                "off, a band's slice); auto: the sweep where it can cut, else "
+                                "the span")
+        form.addRow("Cut surface", self.surface)
         self.layout.addLayout(form)
         self.layout.addWidget(self._button("Split", self._run))
         self.report = QtWidgets.QPlainTextEdit()
@@ -330,7 +338,7 @@ class SplitPanel(_Panel):
             direction = DIRECTIONS[self.direction.currentIndex()][1]
             bodies = results.split(self.obj, mode=self.mode.currentText(),
                                    thickness=self.thickness.value(), direction=direction,
-                                   on_step=on_step)
+                                   on_step=on_step, surface=self.surface.currentText())
         except _Cancelled:
             self.status.setText("Split cancelled.")
             FreeCAD.Console.PrintMessage("Shotpaint: split cancelled.\n")

@@ -20,6 +20,7 @@ import shotpaint
 from . import document, palette
 
 SPLIT_MODES = shotpaint.SPLIT_MODES  # the kernel's names, in its order
+CUT_SURFACES = shotpaint.CUT_SURFACES
 
 
 class ResultError(shotpaint.InvalidInputError):
@@ -125,38 +126,42 @@ def repainted_meshes(obj, spacing=0.0, crease_angle_deg=45.0):
 
 # ---- Split ----------------------------------------------------------------------
 
-def _settings(obj, mode, thickness, direction):
-    # The mode's name is checked where it is parsed, by the kernel's split.
+def _settings(obj, mode, thickness, direction, surface):
+    # The names are checked where they are parsed, by the kernel's split.
     mode = obj.SplitMode if mode is None else mode
+    if surface is None:
+        surface = getattr(obj, "CutSurface", "auto")
     thickness = float(obj.SkinThickness.Value if thickness is None else thickness)
     if direction is None:
         d = obj.CutDirection
         direction = None if d.Length == 0 else (d.x, d.y, d.z)
-    return mode, thickness, direction
+    return mode, thickness, direction, surface
 
 
-def _run_split(obj, mode, thickness, direction, on_step):
+def _run_split(obj, mode, thickness, direction, surface, on_step):
     painting = document.painting_of(obj)
     materials = palette.materials_of(obj)
     if obj.SourceKind == "cad":
         # cad_part_of gives the part tessellated exactly as the painted mesh.
         part = document.cad_part_of(obj)
-        result = part.split(painting, materials, mode, thickness, direction, on_step)
+        result = part.split(painting, materials, mode, thickness, direction, on_step, surface)
     else:
-        result = shotpaint.split_mesh(painting, materials, mode, thickness, direction)
-    obj.Proxy.last_split = (result, (mode, thickness, direction))
+        result = shotpaint.split_mesh(painting, materials, mode, thickness, direction, surface)
+    obj.Proxy.last_split = (result, (mode, thickness, direction, surface))
     return result
 
 
-def split(obj, mode=None, thickness=None, direction=None, on_step=None):
+def split(obj, mode=None, thickness=None, direction=None, on_step=None, surface=None):
     """Splits the painted part into one body per material: Part::Feature
     solids for a CAD part, Mesh::Feature meshes for a mesh. Settings left
-    None come from the part's SplitMode, SkinThickness and CutDirection (and
-    are stored back). The validity report lands in SplitReport (JSON) and the
+    None come from the part's SplitMode, SkinThickness, CutDirection and
+    CutSurface (and are stored back). The validity report lands in SplitReport (JSON) and the
     report view. Returns the body objects, in the part's BodyGroup."""
-    mode, thickness, direction = _settings(obj, mode, thickness, direction)
-    result = _run_split(obj, mode, thickness, direction, on_step)
+    mode, thickness, direction, surface = _settings(obj, mode, thickness, direction, surface)
+    result = _run_split(obj, mode, thickness, direction, surface, on_step)
     obj.SplitMode = mode
+    document.add_cut_surface(obj)
+    obj.CutSurface = surface
     obj.SkinThickness = thickness
     if direction is not None:
         obj.CutDirection = App.Vector(*direction)
@@ -240,7 +245,7 @@ def export_bodies(obj, path):
     path = os.fspath(path)
     if obj.Proxy.last_split is None:
         App.Console.PrintMessage(f"Shotpaint: splitting {obj.Label} again for the export\n")
-        _run_split(obj, *_settings(obj, None, None, None), None)
+        _run_split(obj, *_settings(obj, None, None, None, None), None)
     result = obj.Proxy.last_split[0]
     ext = os.path.splitext(path)[1].lower()
     is_cad = isinstance(result, shotpaint.CadSplit)

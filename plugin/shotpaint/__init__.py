@@ -18,12 +18,12 @@ from ._shotpaint import DeviceError, Error, InvalidInputError, IoError, ParseErr
 from .meshes import read_mesh
 from .painting import MATERIAL_COUNT, MATERIALS_IN_3MF, Painting, default_materials
 from .boundaries import Boundary, boundaries, repaint
-from .cad import SPLIT_MODES, CadPart, CadSplit, MeshSplit, split_mesh
+from .cad import CUT_SURFACES, SPLIT_MODES, CadPart, CadSplit, MeshSplit, split_mesh
 from .haptics import HapticSession
 
 __all__ = [
     "DeviceError", "Error", "InvalidInputError", "IoError", "ParseError", "TopologyError",
     "read_mesh", "Painting", "MATERIAL_COUNT", "MATERIALS_IN_3MF", "default_materials",
     "Boundary", "boundaries",
-    "repaint", "CadPart", "CadSplit", "MeshSplit", "SPLIT_MODES", "split_mesh", "HapticSession",
+    "repaint", "CadPart", "CadSplit", "MeshSplit", "SPLIT_MODES", "CUT_SURFACES", "split_mesh", "HapticSession",
 ]

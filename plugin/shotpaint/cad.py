@@ -10,6 +10,7 @@ from . import _shotpaint
 from .painting import Painting
 
 SPLIT_MODES = _shotpaint.SPLIT_MODES  # ("skin", "cut")
+CUT_SURFACES = _shotpaint.CUT_SURFACES  # ("auto", "sweep", "span")
 
 
 class CadPart:
@@ -67,14 +68,17 @@ class CadPart:
         return self._tessellation.face_of
 
     def split(self, painting, materials=(), mode="skin", thickness=1.5, direction=None,
-              on_step=None):
+              on_step=None, surface="auto"):
         """Split the painted part into one body per shot.
 
         painting: the :class:`Painting` that :meth:`tessellate` returned.
         materials: dicts ``{"id", "name", "color": "#rrggbb"}`` over the
         defaults. mode: "skin" (a skin of ``thickness`` under each painted
-        region) or "cut" (cut through along each boundary, swept along
-        ``direction`` or each region's mean normal). on_step(name) is called
+        region) or "cut" (cut off along each boundary). surface, in cut mode:
+        "sweep" (the boundary swept along ``direction`` or each region's mean
+        normal), "span" (a plane or smooth patch across each loop of the
+        borders: an end cut off, a band's slice) or "auto" (the sweep where
+        it can cut, else the span; the steps say which). on_step(name) is called
         as each step starts; an exception it raises stops the split.
         Sharp painted corners are filtered first and the boundaries smoothed,
         as ``shotpaint split`` does; the painting itself is not changed. The
@@ -84,7 +88,7 @@ class CadPart:
         self._require_tessellation()
         result = _shotpaint.split_cad(self._part, self._tessellation, painting.kernel,
                                       list(materials), mode, float(thickness),
-                                      _direction(direction), on_step)
+                                      _direction(direction), surface, on_step)
         return CadSplit(result)
 
     def _require_tessellation(self):
@@ -129,13 +133,15 @@ class CadSplit:
         self._result.write_meshes("", os.fspath(folder), float(linear_deflection))
 
 
-def split_mesh(painting, materials=(), mode="skin", thickness=1.5, direction=None):
+def split_mesh(painting, materials=(), mode="skin", thickness=1.5, direction=None,
+               surface="auto"):
     """Split a painted closed mesh (a scan) into bodies with CGAL: sharp
     corners filtered, the boundaries smoothed and the regions repainted to
     them, as ``shotpaint split`` does with a mesh (the painting itself is not
-    changed). Arguments as :meth:`CadPart.split`. Returns a :class:`MeshSplit`."""
+    changed). Arguments as :meth:`CadPart.split` (a mesh has no spanning
+    surfaces yet: "span" is refused). Returns a :class:`MeshSplit`."""
     return MeshSplit(_shotpaint.split_mesh(painting.kernel, list(materials), mode,
-                                           float(thickness), _direction(direction)))
+                                           float(thickness), _direction(direction), surface))
 
 
 class MeshSplit:

@@ -39,8 +39,9 @@ std::function<void(const std::string&)> step_callback(const py::object& on_step)
 
 BrepSplitResult split_cad(const BrepPart& part, const TessellatedPart& tess, PaintedMesh& painting,
                           const py::list& materials, const std::string& mode, double thickness,
-                          const std::vector<double>& direction, const py::object& on_step) {
-  SplitOptions o = split_options_of(mode, thickness, direction);
+                          const std::vector<double>& direction, const std::string& surface,
+                          const py::object& on_step) {
+  SplitOptions o = split_options_of(mode, thickness, direction, surface);
   o.on_step = step_callback(on_step);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;
@@ -161,7 +162,7 @@ void bind_cad(py::module_& m) {
 
   m.def("split_cad", &split_cad, py::arg("part"), py::arg("tessellation"), py::arg("painting"),
         py::arg("materials"), py::arg("mode"), py::arg("thickness"), py::arg("direction"),
-        py::arg("on_step"));
+        py::arg("surface"), py::arg("on_step"));
 }
 
 }  // namespace shotpaint::python

@@ -20,8 +20,9 @@ namespace shotpaint::python {
 namespace {
 
 MeshSplitResult split(PaintedMesh& painting, const py::list& materials, const std::string& mode,
-                      double thickness, const std::vector<double>& direction) {
-  const SplitOptions o = split_options_of(mode, thickness, direction);
+                      double thickness, const std::vector<double>& direction,
+                      const std::string& surface) {
+  const SplitOptions o = split_options_of(mode, thickness, direction, surface);
   const MaterialTable table = materials_from(materials);
   py::gil_scoped_release unlocked;
   return std::move(split_painted_mesh(painting, table, o).split);
@@ -63,7 +64,7 @@ void bind_mesh_split(py::module_& m) {
           },
           py::arg("folder"));
   m.def("split_mesh", &split, py::arg("painting"), py::arg("materials"), py::arg("mode"),
-        py::arg("thickness"), py::arg("direction"));
+        py::arg("thickness"), py::arg("direction"), py::arg("surface"));
 }
 
 }  // namespace shotpaint::python

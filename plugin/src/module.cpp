@@ -14,6 +14,7 @@ PYBIND11_MODULE(_shotpaint, m) {
   m.attr("MATERIAL_COUNT") = shotpaint::kMaterialCount;
   m.attr("MATERIALS_IN_3MF") = shotpaint::kMaterialsIn3mf;
   m.attr("SPLIT_MODES") = pybind11::tuple(pybind11::cast(shotpaint::split_mode_names()));
+  m.attr("CUT_SURFACES") = pybind11::tuple(pybind11::cast(shotpaint::cut_surface_names()));
   m.def(
       "default_materials", [] { return shotpaint::python::to_list(shotpaint::MaterialTable{}); },
       "The kernel's materials before any are named: dicts id, name, color.");

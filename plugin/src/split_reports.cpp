@@ -27,9 +27,10 @@ py::dict to_dict(const SplitReport& report) {
 }
 
 SplitOptions split_options_of(const std::string& mode, double thickness,
-                              const std::vector<double>& direction) {
+                              const std::vector<double>& direction, const std::string& surface) {
   SplitOptions o;
   o.mode = parse_split_mode(mode, "mode");
+  o.surface = parse_cut_surface(surface, "surface");
   check_thickness(thickness, "thickness");
   o.thickness = thickness;
   if (!direction.empty()) {

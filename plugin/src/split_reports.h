@@ -18,6 +18,6 @@ pybind11::dict to_dict(const SplitReport& report);
 // command line checks its own (parse_split_mode, check_thickness,
 // user_direction): `direction` empty gives zero (each region's mean normal).
 SplitOptions split_options_of(const std::string& mode, double thickness,
-                              const std::vector<double>& direction);
+                              const std::vector<double>& direction, const std::string& surface);
 
 }  // namespace shotpaint::python

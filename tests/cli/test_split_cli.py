@@ -105,6 +105,38 @@ class SplitCliTest(unittest.TestCase):
         self.assertGreater(column, BOX[2] * 3.14159 * 5.0 ** 2)
         self.assertLess(column, BOX[2] * (12.0 + 2 * 6.0) * (2 * 6.0))
 
+    def test_a_band_round_the_box_is_cut_out_by_the_planes_across_its_loops(self):
+        # A stroke round the box at x = 40 (top, back, bottom, front): no
+        # sweep can cut a band out, so auto spans its two loops, which are
+        # planar: the slice between them is a box 40 x 20 and about the
+        # band's width (12) long.
+        strokes = self.out("band.jsonl")
+        x, y, z = BOX
+        ring = ([(y * k / 8, z) for k in range(9)] + [(y, z * (8 - k) / 8) for k in range(1, 9)]
+                + [(y * (8 - k) / 8, 0.0) for k in range(1, 9)] + [(0.0, z * k / 8) for k in range(1, 9)])
+        write_strokes(strokes, [{"stroke": 0, "t": 0.01 * k, "p": [x / 2, py, pz], "r": 6.0,
+                                 "m": 1} for k, (py, pz) in enumerate(ring)])
+        report = self.out("band.json")
+        r = run("split", self.step, "--strokes", strokes, "--mode", "cut", "-o",
+                self.out("band.step"), "--report", report)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report) as f:
+            rep = json.load(f)
+        names = [b["name"] for b in rep["bodies"]]
+        self.assertEqual(names, ["substrate 1", "substrate 2", "Paint 1 (cut)"])
+        self.assertLessEqual(rep["volume_sum_error"], 1e-6)
+        for b in rep["bodies"]:
+            self.assertTrue(b["valid"] and b["closed"], b)
+        steps = " ".join(s["step"] for s in rep["steps"])
+        self.assertIn("spanning each region's border instead", steps)
+        slice_volume = rep["bodies"][2]["volume"]
+        self.assertGreater(slice_volume, 0.7 * 12.0 * y * z)
+        # (The smoothed border may stand a little outside the painted leaves.)
+        self.assertLessEqual(slice_volume, 1.05 * 12.0 * y * z)
+        # Asked for, the sweep refuses the band and says what else will do.
+        self.expect_refused([self.step, "--strokes", strokes, "--mode", "cut", "--surface",
+                             "sweep"], ["wraps round the part", "--surface span"])
+
     def test_a_closed_mesh_is_split_with_cgal(self):
         mesh, out, report = self.out("box.stl"), self.out("mesh.3mf"), self.out("mesh.json")
         write_binary_stl(mesh, box_triangles((0, 0, 0), BOX))
@@ -147,6 +179,11 @@ class SplitCliTest(unittest.TestCase):
         self.expect_refused([self.step, "--strokes", s, "--thickness", "nan"], ["--thickness"])
         self.expect_refused([self.step, "--strokes", s, "--thickness", "500"], ["does not fit"])
         self.expect_refused([self.step, "--strokes", s, "--mode", "melt"], ["--mode"])
+        self.expect_refused([self.step, "--strokes", s, "--mode", "cut", "--surface", "plate"],
+                            ["--surface", "auto, sweep, span"])
+        # A region lying flat on one face is its own span: nothing is cut.
+        self.expect_refused([self.step, "--strokes", s, "--mode", "cut", "--surface", "span"],
+                            ["cuts nothing off", "--surface sweep"])
         self.expect_refused([self.step], ["--paint", "--strokes"])
         self.expect_refused([self.step, "--strokes", s, "--direction", "0,0,0"], ["--direction"])
         self.expect_refused([self.out("missing.step"), "--strokes", s], ["missing.step"])
@@ -154,6 +191,10 @@ class SplitCliTest(unittest.TestCase):
         with open(mesh, "w") as f:
             f.write("solid x\nendsolid x\n")
         self.expect_refused([mesh, "--strokes", s, "-o", self.out("m.3mf")], ["part.stl"])
+        closed = self.out("closed.stl")
+        write_binary_stl(closed, box_triangles((0, 0, 0), BOX))
+        self.expect_refused([closed, "--strokes", s, "--mode", "cut", "--surface", "span", "-o",
+                             self.out("m.3mf")], ["sweeps only"])
         broken = self.out("broken.step")
         with open(broken, "w") as f:
             f.write("ISO-10303-21;\nHEADER;\nnot really\n")

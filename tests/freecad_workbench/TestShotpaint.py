@@ -437,6 +437,34 @@ class TestResults(Case):
         again = results.split(obj)  # the stored settings, replacing the bodies
         self.assertEqual(len(obj.BodyGroup.Group), len(again))
 
+    def test_a_painted_end_is_cut_off_across_its_border_and_the_choice_is_kept(self):
+        cylinder = self.doc.addObject("Part::Feature", "Post")
+        cylinder.Shape = Part.makeCylinder(10, 60)
+        obj = document.create_painted_part(self.doc, cylinder)
+        self.assertEqual(obj.CutSurface, "auto")
+        document.paint(obj, [(0.0, 0.0, 60.0)], 14.0, 1)
+        bodies = results.split(obj, mode="cut", surface="span")
+        self.assertEqual(len(bodies), 2)
+        self.assertTrue(all(b.Shape.isValid() and len(b.Shape.Solids) == 1 for b in bodies))
+        cap = bodies[1].Shape
+        self.assertAlmostEqual(cap.BoundBox.ZMax, 60.0, places=6)
+        self.assertGreater(cap.BoundBox.ZMin, 48.0)  # cut across the side, below the end
+        self.assertEqual(obj.CutSurface, "span")
+        obj = self.reopen(obj)
+        self.assertEqual(obj.CutSurface, "span")
+        again = results.split(obj)  # the stored settings
+        self.assertEqual(len(again), 2)
+        self.assertAlmostEqual(again[1].Shape.Volume, cap.Volume, delta=1e-6 * cap.Volume)
+
+    def test_a_part_saved_before_the_cut_surface_existed_still_splits(self):
+        obj = self.painted_box()
+        obj.removeProperty("CutSurface")
+        obj = self.reopen(obj)
+        self.assertNotIn("CutSurface", obj.PropertiesList)
+        bodies = results.split(obj, mode="cut", direction=(0, 0, 1))
+        self.assertEqual(len(bodies), 2)
+        self.assertEqual(obj.CutSurface, "auto")
+
     def test_a_closed_mesh_splits_into_mesh_bodies(self):
         source = self.doc.addObject("Mesh::Feature", "MeshBox")
         source.Mesh = Mesh.createBox(*BOX)

@@ -80,6 +80,29 @@ inline TriangleMesh box(const Vec3& lo, const Vec3& hi) {
   return m;
 }
 
+// Closed prism of `n` sides round the z axis, radius r, from z = 0 to h, as
+// CAD tessellators mesh a cylinder: each end a fan of slivers from one rim
+// vertex (no vertex inside it), each side one tall quad in two triangles.
+inline TriangleMesh cad_like_cylinder(int n, double r, double h) {
+  TriangleMesh m;
+  for (int z = 0; z < 2; ++z) {
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * M_PI * k / n;
+      m.positions.emplace_back(r * std::cos(a), r * std::sin(a), z * h);
+    }
+  }
+  const auto at = [n](int z, int k) { return static_cast<std::uint32_t>(z * n + (k % n)); };
+  for (int k = 0; k < n; ++k) {
+    m.triangles.push_back({at(0, k), at(0, k + 1), at(1, k + 1)});
+    m.triangles.push_back({at(0, k), at(1, k + 1), at(1, k)});
+  }
+  for (int k = 1; k + 1 < n; ++k) {
+    m.triangles.push_back({at(1, 0), at(1, k), at(1, k + 1)});  // top, facing +z
+    m.triangles.push_back({at(0, 0), at(0, k + 1), at(0, k)});  // bottom, facing -z
+  }
+  return m;
+}
+
 // Closed unit-radius sphere: an octahedron refined `levels` times, projected.
 inline TriangleMesh sphere(int levels) {
   TriangleMesh m;

@@ -105,6 +105,38 @@ def test_bad_splits_are_refused_with_the_reason(Part):
         part.split(other)
 
 
+def test_a_painted_end_is_cut_off_by_the_plane_across_its_border(Part):
+    # A cylinder's end painted by a dab wider than it: the border runs round
+    # the side, no sweep along the end's normal can cut (it would slide down
+    # the side), so auto spans the border with its plane and says so.
+    part = shotpaint.CadPart.from_brep_text(Part.makeCylinder(10, 60).exportBrepToString())
+    painting = part.tessellate()
+    painting.paint([[0.0, 0.0, 60.0]], radius=14.0, material=1)
+    assert shotpaint.CUT_SURFACES == ("auto", "sweep", "span")
+    caps = {}
+    for surface in ("auto", "span"):
+        steps = []
+        split = part.split(painting, mode="cut", surface=surface, on_step=steps.append)
+        report = split.report()
+        assert [b["name"] for b in report["bodies"]] == ["substrate", "Paint 1 (cut)"]
+        assert report["volume_sum_error"] < 1e-6 and report["overlap_volume"] < 1e-6
+        assert any("spanning each region's border instead" in s for s in steps) == (surface == "auto")
+        caps[surface] = report["bodies"][1]["volume"]
+        # The cap is the cylinder above a plane (the border's mean plane,
+        # level to within a leaf): a disc of radius 10 times its height,
+        # about 60 - sqrt(14^2 - 10^2) = 50.2 and up.
+        shape = Part.Shape()
+        shape.importBrepFromString(split.bodies()[1]["brep"])
+        height = 60.0 - shape.BoundBox.ZMin
+        assert caps[surface] == pytest.approx(np.pi * 100.0 * height, rel=1e-3)
+        assert 7.0 < height < 11.0
+    assert caps["auto"] == caps["span"]
+    with pytest.raises(shotpaint.InvalidInputError, match="wraps round|run along"):
+        part.split(painting, mode="cut", surface="sweep")
+    with pytest.raises(shotpaint.InvalidInputError, match="not one of auto, sweep, span"):
+        part.split(painting, mode="cut", surface="plate")
+
+
 def test_text_that_is_not_brep_is_a_parse_error():
     with pytest.raises(shotpaint.ParseError):
         shotpaint.CadPart.from_brep_text("not a shape")

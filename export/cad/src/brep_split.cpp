@@ -37,8 +37,6 @@
 #include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
-#include <BRepTools.hxx>
-#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -422,6 +420,15 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   return out;
 }
 
+// A span that does not cut through the part all round is left inside a
+// piece as an internal face.
+bool has_internal_face(const TopoDS_Shape& solid) {
+  for (TopExp_Explorer e(solid, TopAbs_FACE); e.More(); e.Next()) {
+    if (e.Current().Orientation() == TopAbs_INTERNAL) return true;
+  }
+  return false;
+}
+
 // Cut mode with spanning surfaces: a surface across every loop of the
 // regions' borders (span_surface.h), reaching past the loop all round; the
 // part split by all of them at once, and each piece given the material
@@ -453,14 +460,13 @@ Pieces span_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   if (splitter.HasErrors()) {
     throw TopologyError("split: the Boolean that cuts along the spanning surfaces failed");
   }
-  if (std::getenv("SP_DUMP")) {
-    std::vector<TopoDS_Shape> sp(spans.begin(), spans.end());
-    BRepTools::Write(compound_of(sp), "/tmp/dump_spans.brep");
-    BRepTools::Write(splitter.Shape(), "/tmp/dump_pieces.brep");
-    BRepTools::Write(part.impl().shape, "/tmp/dump_part.brep");
-  }
   step(o, "finding each piece's material");
   const std::vector<TopoDS_Shape> pieces = solids_with_volume(splitter.Shape(), part.volume());
+  if (std::any_of(pieces.begin(), pieces.end(), has_internal_face)) {
+    throw TopologyError("split: a surface spanning a region's border ends inside the part "
+                        "instead of cutting through it all round (the border winds too far "
+                        "from one smooth surface); sweep it (--surface sweep) or use skin mode");
+  }
   mesh_lightly(splitter.Shape(), diagonal);
   const TriangleBvh on_paint(painted.mesh);
   std::map<Material, std::vector<TopoDS_Shape>> by_material;
@@ -483,9 +489,11 @@ Pieces span_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   for (Material m = 1; m < kMaterialCount; ++m) {
     if (!(painted_area[m] > 0.0)) continue;
     if (by_material[m].empty()) {
-      throw TopologyError("split: the surfaces spanning the " + materials.at(m).name +
-                          " region's border cut nothing off the part (a region lying flat on "
-                          "a face is its own span: sweep it, --surface sweep, or use skin mode)");
+      throw TopologyError("split: the surface spanning the " + materials.at(m).name +
+                          " region's border cuts nothing off the part: the border lies flat on "
+                          "one face (it is its own span) or folds over an edge (no one smooth "
+                          "surface crosses the part along it); sweep it (--surface sweep) or "
+                          "use skin mode");
     }
     add_bodies(out, by_material[m], materials, m, materials.at(m).name + " (cut)");
   }
@@ -572,7 +580,7 @@ void require_cut_across(const TriangleBvh& surface, const std::vector<Vec3>& poi
     std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", d.x(), d.y(), d.z());
     throw InvalidInputError("split: along " + std::string(text) + " the cut through " + name +
                             " would run along the part's surface, not through it; give a "
-                            "--direction across the region, or use skin mode");
+                            "--direction across the region, or --surface span, or use skin mode");
   }
 }
 
@@ -685,9 +693,14 @@ Pieces cut_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMe
   std::vector<Sweep> sweeps;
   try {
     sweeps = plan_sweeps(part, mesh, on_mesh, painted, curves, materials, o);
-  } catch (const InvalidInputError& e) {
-    step(o, "no sweep will do (" + reason(e) + "): spanning each region's border instead");
-    return span_split(part, mesh, painted, curves, materials, o);
+  } catch (const InvalidInputError& no_sweep) {
+    step(o, "no sweep will do (" + reason(no_sweep) + "): spanning each region's border instead");
+    try {
+      return span_split(part, mesh, painted, curves, materials, o);
+    } catch (const TopologyError& e) {
+      throw TopologyError(std::string(no_sweep.what()) +
+                          "; and spanning the borders instead failed: " + reason(e));
+    }
   }
   try {
     return sweep_split(part, sweeps, materials, o);

@@ -451,6 +451,11 @@ void check_inputs(const LeafMesh& painted, const SplitOptions& options) {
                               std::to_string(kMaterialCount - 1));
   }
   check_split_options(options, bounding_box(mesh), "split");
+  if (options.mode == SplitMode::kCut && options.surface == CutSurface::kSpan) {
+    throw InvalidInputError(
+        "split: a mesh is cut by sweeps only (no spanning surfaces for meshes yet); use "
+        "--surface sweep or auto, or skin mode");
+  }
 }
 
 }  // namespace

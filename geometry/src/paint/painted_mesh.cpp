@@ -11,6 +11,9 @@
 namespace shotpaint {
 namespace {
 
+// A corner normal this far from its facet's (30 degrees) marks a sharp edge.
+constexpr double kSharpCosine = 0.8660254037844387;
+
 std::vector<Vec3> area_weighted_vertex_normals(const TriangleMesh& mesh) {
   std::vector<Vec3> normals(mesh.positions.size(), Vec3::Zero());
   for (const Tri& t : mesh.triangles) {
@@ -82,9 +85,19 @@ void PaintedMesh::validate(const StrokeSample& s) const {
 
 Vec3 PaintedMesh::surface_normal(const SurfaceHit& hit) const {
   const Tri& t = base_->triangles[hit.triangle];
+  // A facet whose corners' normals lean far from its own lies against sharp
+  // edges (a CAD part's flat end, meshed as a fan of slivers from its rim):
+  // its own normal is the surface's there. Blending its corners' would tilt
+  // the force by tens of degrees, and the sphere tool's facing test would
+  // then leave one side of the end unpainted.
+  const Vec3 facet = forest_.normal(hit.triangle);
+  if (std::any_of(t.begin(), t.end(),
+                  [&](std::uint32_t v) { return vertex_normals_[v].dot(facet) < kSharpCosine; })) {
+    return facet;
+  }
   Vec3 n = hit.barycentric[0] * vertex_normals_[t[0]] + hit.barycentric[1] * vertex_normals_[t[1]] +
            hit.barycentric[2] * vertex_normals_[t[2]];
-  if (n.norm() == 0.0) n = forest_.normal(hit.triangle);
+  if (n.norm() == 0.0) n = facet;
   return n.normalized();
 }
 

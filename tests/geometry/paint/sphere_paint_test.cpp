@@ -58,6 +58,34 @@ TEST(SpherePaint, FacesAtARightAngleToTheForceArePaintedInsideTheSphere) {
   EXPECT_EQ(bottom, 0.0);
 }
 
+// The force at a contact on a CAD part's flat end (a fan of slivers whose
+// corners all lie on the sharp rim) is the end's own normal, not a blend of
+// the rim's leaning vertex normals: a dab over the end paints the side all
+// round alike. Before, the blended force leant by tens of degrees and one
+// side of the cylinder stayed bare.
+TEST(SpherePaint, ADabOverAFannedEndPaintsTheSideAllRound) {
+  const double r = 10.0, h = 60.0, R = 14.0;
+  PaintedMesh cylinder(test::cad_like_cylinder(39, r, h));
+  cylinder.paint_stroke(dab(Vec3(0.3, -0.2, h), R, 1));
+  const SubdivisionForest& f = cylinder.forest();
+  std::vector<double> sector(8, 0.0);
+  for (int k = 0; k < 8; ++k) {
+    sector[k] = area_where(cylinder, 1, [&](NodeId l) {
+      const Vec3 c = (f.corners(l)[0] + f.corners(l)[1] + f.corners(l)[2]) / 3.0;
+      const double a = std::atan2(c.y(), c.x()) + M_PI;
+      return std::abs(f.normal(l).z()) < 0.1 && int(a / (M_PI / 4.0)) % 8 == k;
+    });
+  }
+  // Each sector of the side within the sphere: an eighth of the band from
+  // h - sqrt(R^2 - r^2) up, about 2 pi r / 8 x 9.8 = 77.
+  const double band = 2.0 * M_PI * r / 8.0 * std::sqrt(R * R - r * r);
+  for (int k = 0; k < 8; ++k) {
+    SCOPED_TRACE("sector " + std::to_string(k));
+    EXPECT_GT(sector[k], 0.75 * band);
+    EXPECT_LT(sector[k], 1.02 * band);
+  }
+}
+
 // Paper Fig. 7b: a second sheet within the sphere but not connected to the
 // contact is not painted, even though it faces the same way.
 TEST(SpherePaint, ConnectivityRuleDoesNotJumpAGap) {
