@@ -18,11 +18,13 @@ add_library(shotpaint_cad
   src/brep_split.cpp
   src/brep_tessellation.cpp
   src/brep_text.cpp
+  src/cut_split.cpp
   src/curve_edges.cpp
   src/curve_step.cpp
   src/section_loft.cpp
   src/skin_tool.cpp
   src/span_surface.cpp
+  src/split_pieces.cpp
   src/split_painted_part.cpp
 )
 target_include_directories(shotpaint_cad PUBLIC include)

@@ -16,7 +16,6 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
-#include <set>
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
@@ -142,54 +141,50 @@ TopoDS_Face quadratic_patch(const std::vector<Vec3>& loop, const MeanPlane& p, d
 
 }  // namespace
 
-std::vector<std::vector<Vec3>> border_loops(const std::vector<SmoothBoundary>& curves,
+std::vector<std::vector<Vec3>> region_loops(const std::vector<SmoothBoundary>& curves,
                                             const std::vector<std::vector<Vec3>>& on_part,
-                                            double diagonal) {
+                                            Material m, double diagonal,
+                                            std::vector<int>* closed_curve) {
   std::vector<std::vector<Vec3>> loops;
-  std::set<Material> regions;
+  const auto add = [&](std::vector<Vec3> loop, int curve) {
+    loops.push_back(std::move(loop));
+    if (closed_curve) closed_curve->push_back(curve);
+  };
+  // The region's open curves, each walked with the region on its left.
+  std::vector<std::vector<Vec3>> pieces;
   for (std::size_t i = 0; i < curves.size(); ++i) {
-    if (curves[i].traced.closed) {
-      loops.push_back(on_part[i]);
-    } else {
-      for (Material m : {curves[i].traced.left, curves[i].traced.right}) {
-        if (m != 0) regions.insert(m);
-      }
+    const BoundaryCurve& t = curves[i].traced;
+    if (t.left != m && t.right != m) continue;
+    if (t.closed) {
+      add(on_part[i], static_cast<int>(i));
+      continue;
     }
+    pieces.push_back(on_part[i]);
+    if (t.left != m) std::reverse(pieces.back().begin(), pieces.back().end());
   }
   const double join = kJoinShare * diagonal;
-  for (Material m : regions) {
-    // The region's open curves, each walked with the region on its left.
-    std::vector<std::vector<Vec3>> pieces;
-    for (std::size_t i = 0; i < curves.size(); ++i) {
-      const BoundaryCurve& t = curves[i].traced;
-      if (t.closed || (t.left != m && t.right != m)) continue;
-      pieces.push_back(on_part[i]);
-      if (t.left != m) std::reverse(pieces.back().begin(), pieces.back().end());
-    }
-    std::vector<bool> used(pieces.size(), false);
-    for (std::size_t first = 0; first < pieces.size(); ++first) {
-      if (used[first]) continue;
-      used[first] = true;
-      std::vector<Vec3> loop = pieces[first];
-      for (;;) {
-        const Vec3 end = loop.back();
-        if ((end - loop.front()).norm() <= join && loop.size() > pieces[first].size()) break;
-        std::size_t next = pieces.size();
-        double nearest = join;
-        for (std::size_t k = 0; k < pieces.size(); ++k) {
-          const double d = (pieces[k].front() - end).norm();
-          if (!used[k] && d <= nearest) nearest = d, next = k;
-        }
-        if (next == pieces.size()) {
-          if ((end - loop.front()).norm() <= join) break;  // one curve round the region
-          throw TopologyError("split: the border of the region of material " + std::to_string(m) +
-                              " does not close into loops (a curve ends where none goes on)");
-        }
-        used[next] = true;
-        loop.insert(loop.end(), pieces[next].begin(), pieces[next].end());
+  std::vector<bool> used(pieces.size(), false);
+  for (std::size_t first = 0; first < pieces.size(); ++first) {
+    if (used[first]) continue;
+    used[first] = true;
+    std::vector<Vec3> loop = pieces[first];
+    for (;;) {
+      const Vec3 end = loop.back();
+      std::size_t next = pieces.size();
+      double nearest = join;
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const double d = (pieces[k].front() - end).norm();
+        if (!used[k] && d <= nearest) nearest = d, next = k;
       }
-      loops.push_back(std::move(loop));
+      if (next == pieces.size()) {
+        if ((end - loop.front()).norm() <= join) break;  // back where it began
+        throw TopologyError("split: the border of the region of material " + std::to_string(m) +
+                            " does not close into loops (a curve ends where none goes on)");
+      }
+      used[next] = true;
+      loop.insert(loop.end(), pieces[next].begin(), pieces[next].end());
     }
+    add(std::move(loop), -1);
   }
   return loops;
 }

@@ -10,14 +10,17 @@
 
 namespace shotpaint {
 
-// The closed loops a painting's borders make, as points on the part
+// The closed loops of region m's border, as points on the part
 // (`on_part[i]` is curves[i]'s points on the part's faces): every closed
-// curve once, and for each region the open curves round it (ending where
-// three materials meet) chained end to end. Throws TopologyError when a
-// region's open curves do not chain into loops.
-std::vector<std::vector<Vec3>> border_loops(const std::vector<SmoothBoundary>& curves,
+// curve with m on one side, and the open curves round m (ending where three
+// materials meet) chained end to end, each walked with m on its left.
+// `closed_curve`, when given, gets per loop the index of its closed curve,
+// or -1 for a chain. Throws TopologyError when m's open curves do not chain
+// into loops.
+std::vector<std::vector<Vec3>> region_loops(const std::vector<SmoothBoundary>& curves,
                                             const std::vector<std::vector<Vec3>>& on_part,
-                                            double diagonal);
+                                            Material m, double diagonal,
+                                            std::vector<int>* closed_curve = nullptr);
 
 // A face spanning `loop` and reaching past it all round, so that it cuts
 // through the part's surface near the loop: a disc of the loop's plane where
