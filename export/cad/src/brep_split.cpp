@@ -92,9 +92,11 @@ Imprinted imprint(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     splitter.SetArguments(arguments);
     splitter.SetTools(curve_edges);
     splitter.SetFuzzyValue(1e-6 * diagonal);
-    splitter.Build();
+    Handle(Deadline) deadline = new Deadline();
+    splitter.Build(deadline->Start());
     if (splitter.HasErrors()) {
-      throw TopologyError("split: imprinting the curves on the faces failed");
+      throw TopologyError(std::string("split: imprinting the curves on the faces ") +
+                          (deadline->passed() ? "took too long and was stopped" : "failed"));
     }
     out.split = splitter.Shape();
   }
@@ -166,7 +168,16 @@ TakenOut take_out(const BrepPart& part, const Imprinted& imprinted,
       }
     }
     if (attempt < 2) {
-      for (const FusedPiece& piece : fuse_pieces(against, tools, 0.0, "cuts out the " + what)) {
+      std::vector<FusedPiece> pieces;
+      try {
+        pieces = fuse_pieces(against, tools, 0.0, "cuts out the " + what);
+      } catch (const TopologyError& e) {
+        // Failed: the next try. Stopped for taking too long: the same fuse
+        // on a copy would too, so straight to the Booleans per material.
+        if (std::string(e.what()).find("took longer") != std::string::npos) attempt = 1;
+        continue;
+      }
+      for (const FusedPiece& piece : pieces) {
         if (piece.tools.size() > 1 && !first_takes_shared) {
           throw TopologyError("split: the " + materials.at(order[piece.tools[0]]).name + " and " +
                               materials.at(order[piece.tools[1]]).name + " " + what +
@@ -178,8 +189,14 @@ TakenOut take_out(const BrepPart& part, const Imprinted& imprinted,
     } else {
       TopoDS_Shape rest = against;
       for (std::size_t k = 0; k < tools.size(); ++k) {
-        BRepAlgoAPI_Common common(first_takes_shared ? rest : against, tools[k]);
-        BRepAlgoAPI_Cut cut(rest, tools[k]);
+        Handle(Deadline) deadline = new Deadline();
+        BRepAlgoAPI_Common common(first_takes_shared ? rest : against, tools[k], deadline->Start());
+        BRepAlgoAPI_Cut cut(rest, tools[k], deadline->Start());
+        if (deadline->passed()) {
+          throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name + " " +
+                              what + " took longer than " + number(kBooleanSeconds) +
+                              " s and was stopped");
+        }
         if (common.HasErrors() || cut.HasErrors()) {
           throw TopologyError("split: the Boolean for the " + materials.at(order[k]).name + " " +
                               what + " failed");

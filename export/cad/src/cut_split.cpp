@@ -200,6 +200,31 @@ gp_Pnt inside_point(const TopoDS_Shape& solid, double diagonal) {
   throw TopologyError("split: a piece of the cut has no inside to tell its material by");
 }
 
+Pieces bodies_of(std::map<Material, std::vector<TopoDS_Shape>>& by_material,
+                 const std::vector<RegionCut>& regions, const MaterialTable& materials);
+
+// Every region swept: one general fuse of the part with the prisms, a piece
+// inside prisms of several regions going to the lowest material. (The
+// spans' route, a split and a point classified in each piece, took 0.79 s
+// on linkrods' cut against this one's 0.21 s.)
+Pieces swept_pieces(const BrepPart& part,
+                    const std::vector<std::pair<Material, TopoDS_Shape>>& prisms,
+                    const std::vector<RegionCut>& regions, const MaterialTable& materials) {
+  const double diagonal = part.bounds().diagonal();
+  std::vector<TopoDS_Shape> tools;
+  for (const auto& [m, prism] : prisms) tools.push_back(prism);
+  std::map<Material, std::vector<TopoDS_Shape>> by_material;
+  for (const FusedPiece& piece :
+       fuse_pieces(part.impl().shape, tools, 1e-5 * diagonal, "cuts along the sweeps")) {
+    Material owner = 0;
+    for (std::size_t k : piece.tools) {
+      if (owner == 0 || prisms[k].first < owner) owner = prisms[k].first;
+    }
+    by_material[owner].push_back(piece.solid);
+  }
+  return bodies_of(by_material, regions, materials);
+}
+
 // Splits the part by every region's prisms and spans, and gives each piece
 // its material.
 Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
@@ -230,13 +255,20 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
     }
   }
   step(o, "cutting the part");
+  if (std::none_of(regions.begin(), regions.end(), [](const RegionCut& r) { return !r.sweep; })) {
+    return swept_pieces(part, prisms, regions, materials);
+  }
   BRepAlgoAPI_Splitter splitter;
   splitter.SetArguments(arguments);
   splitter.SetTools(tools);
   splitter.SetRunParallel(false);
   splitter.SetFuzzyValue(1e-7 * diagonal);
-  splitter.Build();
-  if (splitter.HasErrors()) throw TopologyError("split: the Boolean that cuts the part failed");
+  Handle(Deadline) deadline = new Deadline();
+  splitter.Build(deadline->Start());
+  if (splitter.HasErrors()) {
+    throw TopologyError(std::string("split: the Boolean that cuts the part ") +
+                        (deadline->passed() ? "took too long and was stopped" : "failed"));
+  }
   const std::vector<TopoDS_Shape> pieces = solids_with_volume(splitter.Shape(), part.volume());
   if (std::any_of(pieces.begin(), pieces.end(), has_internal_face)) {
     throw TopologyError("split: a surface spanning a region's border ends inside the part "
@@ -278,6 +310,11 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
     }
     by_material[*owner].push_back(piece);
   }
+  return bodies_of(by_material, regions, materials);
+}
+
+Pieces bodies_of(std::map<Material, std::vector<TopoDS_Shape>>& by_material,
+                 const std::vector<RegionCut>& regions, const MaterialTable& materials) {
   Pieces out;
   for (const RegionCut& r : regions) {
     const std::vector<TopoDS_Shape>& got = by_material[r.material];

@@ -33,15 +33,10 @@
 #include <vector>
 
 #include "body_checks.h"
+#include "split_pieces.h"
 
 namespace shotpaint {
 namespace {
-
-double area_of(const TopoDS_Shape& shape) {
-  GProp_GProps props;
-  BRepGProp::SurfaceProperties(shape, props);
-  return props.Mass();
-}
 
 // A tool's widest tolerance may be this share of the thickness.
 constexpr double kToleranceShare = 0.05;
@@ -95,7 +90,8 @@ TopoDS_Shape joined_offset(const TopoDS_Shape& patch, double thickness, double d
   BRepOffset_MakeOffset joined(patch, -thickness, 1e-7 * diagonal, BRepOffset_Skin,
                                /*Intersection=*/Standard_False, /*SelfInter=*/Standard_False,
                                GeomAbs_Intersection, /*Thickening=*/Standard_True);
-  joined.MakeOffsetShape();
+  Handle(Deadline) deadline = new Deadline();
+  joined.MakeOffsetShape(deadline->Start());
   return joined.IsDone() ? joined.Shape() : TopoDS_Shape();
 }
 
@@ -114,7 +110,8 @@ TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
   fuse.SetArguments(first);
   fuse.SetTools(rest);
   fuse.SetRunParallel(false);
-  fuse.Build();
+  Handle(Deadline) deadline = new Deadline();
+  fuse.Build(deadline->Start());
   return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
 }
 

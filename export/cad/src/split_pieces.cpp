@@ -110,7 +110,12 @@ std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
   fuse.SetArguments(arguments);
   fuse.SetRunParallel(false);
   if (fuzzy > 0.0) fuse.SetFuzzyValue(fuzzy);
-  fuse.Build();
+  Handle(Deadline) deadline = new Deadline();
+  fuse.Build(deadline->Start());
+  if (deadline->passed()) {
+    throw TopologyError("split: the Boolean that " + what + " took longer than " +
+                        number(kBooleanSeconds) + " s and was stopped");
+  }
   if (fuse.HasErrors()) throw TopologyError("split: the Boolean that " + what + " failed");
   const auto images = [&](const TopoDS_Shape& argument) {
     std::vector<TopoDS_Shape> out;

@@ -3,7 +3,10 @@
 // pieces of a general fuse.
 #pragma once
 
+#include <Message_ProgressIndicator.hxx>
+#include <Message_ProgressRange.hxx>
 #include <TopoDS_Compound.hxx>
+#include <chrono>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 #include <string>
@@ -23,6 +26,35 @@ namespace shotpaint {
 inline constexpr double kRoughVolume = 1e-2;
 // A piece of less than this share of the part's volume is empty.
 inline constexpr double kEmptyShare = 1e-9;
+
+// How long one OCCT Boolean or offset may run before it is broken off: on
+// some paintings the general fuse never finished (a dab on the bottle's
+// side, skin mode: still running after 10 minutes). Broken off, it reports
+// an error like any failure, and the next route is tried or the split says
+// which step took too long. The longest in the tests and the sweep takes
+// a few seconds. OCCT looks at the clock only now and then: a fuse asked to
+// stop after 30 s ran for 90.
+inline constexpr double kBooleanSeconds = 15.0;
+
+// A progress indicator for one such operation that asks it to stop once its
+// time is up: `Booleans::start()` gives the range to pass it.
+class Deadline : public Message_ProgressIndicator {
+ public:
+  explicit Deadline(double seconds = kBooleanSeconds)
+      : end_(std::chrono::steady_clock::now() +
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                 std::chrono::duration<double>(seconds))) {}
+  Standard_Boolean UserBreak() override {
+    passed_ = passed_ || std::chrono::steady_clock::now() > end_;
+    return passed_;
+  }
+  void Show(const Message_ProgressScope&, const Standard_Boolean) override {}
+  bool passed() const { return passed_; }
+
+ private:
+  std::chrono::steady_clock::time_point end_;
+  bool passed_ = false;
+};
 
 inline void step(const SplitOptions& o, const std::string& name) { report_step(o, name); }
 
@@ -54,7 +86,7 @@ std::vector<TopoDS_Shape> solids_with_volume(const TopoDS_Shape& shape, double p
 // The part's pieces after one general fuse with `tools`, each with the
 // indices of the tools it lies in (a piece that is also one of a tool's
 // pieces is inside that tool). Throws TopologyError "split: the Boolean that
-// <what> failed".
+// <what> failed" (or "took longer than ...", see Deadline).
 struct FusedPiece {
   TopoDS_Shape solid;
   std::vector<std::size_t> tools;
