@@ -295,6 +295,12 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
     return result;
   } catch (const Standard_Failure& e) {
     throw TopologyError(std::string("split: OpenCASCADE failed: ") + e.GetMessageString());
+  } catch (const TopologyError& e) {
+    // Every message of the split starts alike, also those of the steps it
+    // shares with others (putting curves on faces).
+    const std::string text = e.what();
+    if (text.rfind("split: ", 0) == 0) throw;
+    throw TopologyError("split: " + text);
   }
 }
 
