@@ -137,6 +137,34 @@ def test_a_painted_end_is_cut_off_by_the_plane_across_its_border(Part):
         part.split(painting, mode="cut", surface="plate")
 
 
+def test_touching_regions_over_a_fillet_get_skins_that_meet(Part, tmp_path):
+    # Issue 15's case: on a cylinder R 10, 80 long, with 2 mm fillets, made
+    # in FreeCAD and saved as STEP, a band of material 1 round the side at
+    # z = 72 crossed by a stroke of material 2 from the side at z = 66 up
+    # over the fillet onto the top. (The same shape handed over as BRep text
+    # is tessellated a little differently, and its split still fails: "the
+    # Boolean for the Paint 2 skins failed", docs/molding_split.md.)
+    cylinder = Part.makeCylinder(10, 80)
+    shape = cylinder.makeFillet(2.0, [e for e in cylinder.Edges if type(e.Curve).__name__ == "Circle"])
+    shape.exportStep(str(tmp_path / "handle.step"))
+    part = shotpaint.CadPart.read(tmp_path / "handle.step")
+    painting = part.tessellate()
+    band = [[10 * np.cos(a), 10 * np.sin(a), 72.0] for a in np.linspace(0, 2 * np.pi, 65)]
+    painting.paint(band, radius=1.7, material=1)
+    path = [[10.0, 0.0, z] for z in np.arange(66.0, 78.01, 0.5)]
+    path += [[8 + 2 * np.cos(t), 0.0, 78 + 2 * np.sin(t)] for t in np.linspace(0, np.pi / 2, 8)]
+    path += [[x, 0.0, 80.0] for x in np.arange(8.0, 3.9, -0.5)]
+    painting.paint(path, radius=2.26, material=2)
+    report = part.split(painting, thickness=1.0).report()
+    assert [b["name"] for b in report["bodies"]] == ["substrate", "Paint 1 skin", "Paint 2 skin"]
+    assert all(b["valid"] and b["closed"] for b in report["bodies"])
+    # Each its own body, no gap (the volumes add up) and no overlap.
+    assert report["volume_sum_error"] < 1e-6
+    assert report["overlap_volume"] < 1e-6 * report["input_volume"]
+    for skin in report["skin_thickness"]:
+        assert skin["median"] == pytest.approx(1.0, rel=0.01)
+
+
 def test_text_that_is_not_brep_is_a_parse_error():
     with pytest.raises(shotpaint.ParseError):
         shotpaint.CadPart.from_brep_text("not a shape")
