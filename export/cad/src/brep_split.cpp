@@ -8,7 +8,6 @@
 
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepAlgoAPI_Cut.hxx>
-#include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepBuilderAPI_Copy.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <Standard_Failure.hxx>
@@ -77,9 +76,7 @@ Imprinted imprint(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   // than a loop across one face's seam.
   Imprinted out{divide_closed_faces(part), {}, {}};
   const TopoDS_Shape& whole = out.whole();
-  BRepAlgoAPI_Splitter splitter;
-  TopTools_ListOfShape arguments, curve_edges;
-  arguments.Append(whole);
+  TopTools_ListOfShape curve_edges;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     for (const TopoDS_Edge& e :
          curve_on_part(part, mesh, on_mesh, curves[i], i, &out.divided).edges) {
@@ -89,16 +86,7 @@ Imprinted imprint(const BrepPart& part, const TessellatedPart& mesh, const LeafM
   step(o, "splitting the faces along the curves");
   out.split = whole;  // boundaries all on the part's own edges: nothing to imprint
   if (!curve_edges.IsEmpty()) {
-    splitter.SetArguments(arguments);
-    splitter.SetTools(curve_edges);
-    splitter.SetFuzzyValue(1e-6 * diagonal);
-    Handle(Deadline) deadline = new Deadline();
-    splitter.Build(deadline->Start());
-    if (splitter.HasErrors()) {
-      throw TopologyError(std::string("split: imprinting the curves on the faces ") +
-                          (deadline->passed() ? "took too long and was stopped" : "failed"));
-    }
-    out.split = splitter.Shape();
+    out.split = split_by(whole, curve_edges, 1e-6 * diagonal, "imprinting the curves on the faces");
   }
 
   step(o, "finding each face's material");

@@ -1,6 +1,5 @@
 #include "cut_split.h"
 
-#include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakeWire.hxx>
@@ -232,8 +231,7 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
                    const SplitOptions& o) {
   const double diagonal = part.bounds().diagonal();
   step(o, "making the cutting surfaces");
-  TopTools_ListOfShape arguments, tools;
-  arguments.Append(part.impl().shape);
+  TopTools_ListOfShape tools;
   std::vector<std::pair<Material, TopoDS_Shape>> prisms;
   std::vector<bool> spanned(1024, false);  // closed curves spanned already
   for (const RegionCut& r : regions) {
@@ -258,18 +256,9 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
   if (std::none_of(regions.begin(), regions.end(), [](const RegionCut& r) { return !r.sweep; })) {
     return swept_pieces(part, prisms, regions, materials);
   }
-  BRepAlgoAPI_Splitter splitter;
-  splitter.SetArguments(arguments);
-  splitter.SetTools(tools);
-  splitter.SetRunParallel(false);
-  splitter.SetFuzzyValue(1e-7 * diagonal);
-  Handle(Deadline) deadline = new Deadline();
-  splitter.Build(deadline->Start());
-  if (splitter.HasErrors()) {
-    throw TopologyError(std::string("split: the Boolean that cuts the part ") +
-                        (deadline->passed() ? "took too long and was stopped" : "failed"));
-  }
-  const std::vector<TopoDS_Shape> pieces = solids_with_volume(splitter.Shape(), part.volume());
+  const TopoDS_Shape cut =
+      split_by(part.impl().shape, tools, 1e-7 * diagonal, "the Boolean that cuts the part");
+  const std::vector<TopoDS_Shape> pieces = solids_with_volume(cut, part.volume());
   if (std::any_of(pieces.begin(), pieces.end(), has_internal_face)) {
     throw TopologyError("split: a surface spanning a region's border ends inside the part "
                         "instead of cutting through it all round (the border winds too far "
@@ -277,7 +266,7 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
   }
 
   step(o, "finding each piece's material");
-  mesh_lightly(splitter.Shape(), diagonal);
+  mesh_lightly(cut, diagonal);
   const TriangleBvh on_paint(painted.mesh);
   std::map<Material, std::vector<TopoDS_Shape>> by_material;
   for (const TopoDS_Shape& piece : pieces) {

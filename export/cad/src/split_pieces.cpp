@@ -1,6 +1,7 @@
 #include "split_pieces.h"
 
 #include <BRepAlgoAPI_BuilderAlgo.hxx>
+#include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRep_Builder.hxx>
@@ -150,6 +151,24 @@ std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
     out.push_back(std::move(f));
   }
   return out;
+}
+
+TopoDS_Shape split_by(const TopoDS_Shape& shape, const TopTools_ListOfShape& tools, double fuzzy,
+                      const std::string& what) {
+  BRepAlgoAPI_Splitter splitter;
+  TopTools_ListOfShape arguments;
+  arguments.Append(shape);
+  splitter.SetArguments(arguments);
+  splitter.SetTools(tools);
+  splitter.SetRunParallel(false);
+  if (fuzzy > 0.0) splitter.SetFuzzyValue(fuzzy);
+  Handle(Deadline) deadline = new Deadline();
+  splitter.Build(deadline->Start());
+  if (splitter.HasErrors()) {
+    throw TopologyError("split: " + what + " " +
+                        (deadline->passed() ? "took too long and was stopped" : "failed"));
+  }
+  return splitter.Shape();
 }
 
 TopoDS_Compound compound_of(const std::vector<TopoDS_Shape>& shapes) {

@@ -5,6 +5,7 @@
 
 #include <Message_ProgressIndicator.hxx>
 #include <Message_ProgressRange.hxx>
+#include <TopTools_ListOfShape.hxx>
 #include <TopoDS_Compound.hxx>
 #include <chrono>
 #include <TopoDS_Face.hxx>
@@ -94,6 +95,12 @@ struct FusedPiece {
 std::vector<FusedPiece> fuse_pieces(const TopoDS_Shape& part,
                                     const std::vector<TopoDS_Shape>& tools, double fuzzy,
                                     const std::string& what);
+
+// `shape` split by `tools` (edges, faces or solids; OCCT's splitter), under
+// a Deadline. Throws TopologyError "split: <what> failed" (or "took too
+// long and was stopped").
+TopoDS_Shape split_by(const TopoDS_Shape& shape, const TopTools_ListOfShape& tools, double fuzzy,
+                      const std::string& what);
 
 TopoDS_Compound compound_of(const std::vector<TopoDS_Shape>& shapes);
 std::string number(double v);  // 4 significant digits

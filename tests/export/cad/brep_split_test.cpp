@@ -310,6 +310,15 @@ TEST(BrepSplit, BadInputIsRefusedBeforeAnyWork) {
   EXPECT_THROW(split_part(b.part, b.mesh, everything, b.curves, materials, {}), InvalidInputError);
 }
 
+// One dab of material 1, radius r, at the surface point nearest `near`.
+void dab_near(PaintedMesh& painting, const Vec3& near, double r) {
+  StrokeSample dab;
+  dab.position = painting.surface().closest_point(near).point;
+  dab.radius = r;
+  dab.material = 1;
+  painting.paint_stroke({0, {dab}});
+}
+
 // The most ordinary overmold part: a cylinder R 10, 80 long, with 2 mm
 // fillets on both circular edges. One dab at the centre of its top end.
 BrepPart filleted_cylinder() {
@@ -336,11 +345,7 @@ TEST_P(FilletedEndDab, SplitsInSkinModeAtEveryThickness) {
   for (double t : {0.5, 1.5}) {
     SCOPED_TRACE("R " + std::to_string(radius) + ", t " + std::to_string(t));
     PaintedMesh painting(mesh.mesh);
-    StrokeSample dab;
-    dab.position = painting.surface().closest_point(Vec3(0.0, 0.0, 85.0)).point;
-    dab.radius = radius;
-    dab.material = 1;
-    painting.paint_stroke({0, {dab}});
+    dab_near(painting, Vec3(0.0, 0.0, 85.0), radius);
     SplitOptions options;
     options.thickness = t;
     PaintedPartSplit r;
@@ -354,7 +359,7 @@ TEST_P(FilletedEndDab, SplitsInSkinModeAtEveryThickness) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Radii, FilletedEndDab, ::testing::Values(6.0, 8.0, 10.0, 12.0, 14.0, 18.0),
-                         [](const auto& info) { return "R" + std::to_string(int(info.param)); });
+                         [](const auto& p) { return "R" + std::to_string(int(p.param)); });
 
 TEST(BrepSplit, SkinOverASharpRim) {
   // A dab on the rim of a plain cylinder's flat end: the patch is part end
@@ -365,11 +370,7 @@ TEST(BrepSplit, SkinOverASharpRim) {
   for (double t : {0.5, 1.0}) {
     SCOPED_TRACE("t " + std::to_string(t));
     PaintedMesh painting(mesh.mesh);
-    StrokeSample dab;
-    dab.position = painting.surface().closest_point(Vec3(-12.0, 0.3, 0.0)).point;
-    dab.radius = 2.6;
-    dab.material = 1;
-    painting.paint_stroke({0, {dab}});
+    dab_near(painting, Vec3(-12.0, 0.3, 0.0), 2.6);
     SplitOptions options;
     options.thickness = t;
     PaintedPartSplit r;
@@ -394,11 +395,7 @@ TEST_P(CutOffEnd, ByTheSurfaceSpanningItsBorder) {
   const BrepPart part = filleted_cylinder();
   const TessellatedPart mesh = tessellate(part);
   PaintedMesh painting(mesh.mesh);
-  StrokeSample dab;
-  dab.position = painting.surface().closest_point(Vec3(0.0, 0.0, 85.0)).point;
-  dab.radius = radius;
-  dab.material = 1;
-  painting.paint_stroke({0, {dab}});
+  dab_near(painting, Vec3(0.0, 0.0, 85.0), radius);
   for (CutSurface surface : {CutSurface::kAuto, CutSurface::kSpan}) {
     SCOPED_TRACE(cut_surface_name(surface));
     SplitOptions options;
@@ -424,7 +421,7 @@ TEST_P(CutOffEnd, ByTheSurfaceSpanningItsBorder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Radii, CutOffEnd, ::testing::Values(12.0, 14.0, 18.0),
-                         [](const auto& info) { return "R" + std::to_string(int(info.param)); });
+                         [](const auto& p) { return "R" + std::to_string(int(p.param)); });
 
 // A dab on the side of the filleted cylinder: its border is a saddle-shaped
 // loop, spanned by the quadratic patch fitted to it, which cuts a lens off
@@ -433,11 +430,7 @@ TEST(BrepSplit, ADabOnACurvedSideIsCutOffByAPatchAcrossItsBorder) {
   const BrepPart part = filleted_cylinder();
   const TessellatedPart mesh = tessellate(part);
   PaintedMesh painting(mesh.mesh);
-  StrokeSample dab;
-  dab.position = painting.surface().closest_point(Vec3(12.0, 0.0, 40.0)).point;
-  dab.radius = 7.0;
-  dab.material = 1;
-  painting.paint_stroke({0, {dab}});
+  dab_near(painting, Vec3(12.0, 0.0, 40.0), 7.0);
   SplitOptions options;
   options.mode = SplitMode::kCut;
   options.surface = CutSurface::kSpan;
