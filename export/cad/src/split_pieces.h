@@ -30,12 +30,14 @@ inline constexpr double kEmptyShare = 1e-9;
 
 // How long one OCCT Boolean or offset may run before it is broken off: on
 // some paintings the general fuse never finished (a dab on the bottle's
-// side, skin mode: still running after 10 minutes). Broken off, it reports
+// neck, skin mode: still running after 10 minutes). Broken off, it reports
 // an error like any failure, and the next route is tried or the split says
-// which step took too long. The longest in the tests and the sweep takes
-// a few seconds. OCCT looks at the clock only now and then: a fuse asked to
-// stop after 30 s ran for 90.
-inline constexpr double kBooleanSeconds = 15.0;
+// which step took too long. The longest in the tests and the sweep takes a
+// few seconds; a real part of many faces may take far longer, so the limit
+// is generous. OCCT looks at the clock only now and then: a fuse asked to
+// stop after 30 s ran for 90. (The sweep's figures in
+// docs/split_benchmarks.md were taken with a limit of 15 s.)
+inline constexpr double kBooleanSeconds = 60.0;
 
 // A progress indicator for one such operation that asks it to stop once its
 // time is up: `Booleans::start()` gives the range to pass it.
