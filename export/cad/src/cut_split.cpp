@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "body_checks.h"
@@ -90,6 +91,12 @@ constexpr double kLeastMeanNormal = 0.3;
 // cosine between sweep and normal, median over the curve) slides along it.
 constexpr double kLeastSweepCosine = 0.25;
 
+std::string direction_text(const Vec3& d) {
+  char text[80];
+  std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", d.x(), d.y(), d.z());
+  return text;
+}
+
 // The cutting surface runs along d through the curve: where d lies nearly
 // in the surface there (a band round a handle cut along its axis), it would
 // slide along the part instead of cutting it.
@@ -109,9 +116,7 @@ void require_cut_across(const TriangleBvh& surface, const std::vector<Vec3>& poi
   std::nth_element(cosines.begin(), cosines.begin() + cosines.size() / 2, cosines.end());
   const double median = cosines[cosines.size() / 2];
   if (median < kLeastSweepCosine) {
-    char text[64];
-    std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", d.x(), d.y(), d.z());
-    throw InvalidInputError("split: along " + std::string(text) + " the cut through " + name +
+    throw InvalidInputError("split: along " + direction_text(d) + " the cut through " + name +
                             " would run along the part's surface, not through it; give a "
                             "--direction across the region, or --surface span, or use skin mode");
   }
@@ -167,11 +172,6 @@ Vec3 sweep_direction(const RegionCut& r, const LeafMesh& painted, double area,
   return d;
 }
 
-std::string direction_text(const Vec3& d) {
-  char text[80];
-  std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", d.x(), d.y(), d.z());
-  return text;
-}
 
 // A point inside `solid`: a little way in from a point of one of its faces.
 gp_Pnt inside_point(const TopoDS_Shape& solid, double diagonal) {
@@ -233,7 +233,7 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
   step(o, "making the cutting surfaces");
   TopTools_ListOfShape tools;
   std::vector<std::pair<Material, TopoDS_Shape>> prisms;
-  std::vector<bool> spanned(1024, false);  // closed curves spanned already
+  std::set<int> spanned;  // closed curves spanned already
   for (const RegionCut& r : regions) {
     const std::string name = "the " + materials.at(r.material).name + " region's border";
     for (std::size_t k = 0; k < r.loops.size(); ++k) {
@@ -245,11 +245,8 @@ Pieces cut_regions(const BrepPart& part, const LeafMesh& painted,
       }
       // A closed curve between two spanned regions is spanned once.
       const int c = r.closed_curve[k];
-      if (c >= 0 && c < int(spanned.size())) {
-        if (spanned[c]) continue;
-        spanned[c] = true;
-      }
-      tools.Append(span_face(r.loops[k], diagonal, loop));
+      if (c >= 0 && !spanned.insert(c).second) continue;
+      tools.Append(span_face(r.loops[k], loop));
     }
   }
   step(o, "cutting the part");

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "shotpaint/geometry/errors.h"
+#include "split_pieces.h"
 
 namespace shotpaint {
 namespace {
@@ -37,12 +38,6 @@ constexpr double kLeastFitShare = 0.25;
 
 // The fit's penalty on its coefficients, per loop point.
 constexpr double kRidge = 1e-2;
-
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", v);
-  return text;
-}
 
 gp_Pnt pnt(const Vec3& x) { return gp_Pnt(x.x(), x.y(), x.z()); }
 
@@ -189,7 +184,7 @@ std::vector<std::vector<Vec3>> region_loops(const std::vector<SmoothBoundary>& c
   return loops;
 }
 
-TopoDS_Face span_face(const std::vector<Vec3>& loop, double diagonal, const std::string& name) {
+TopoDS_Face span_face(const std::vector<Vec3>& loop, const std::string& name) {
   if (loop.size() < 3) throw TopologyError("split: " + name + " is too short to span");
   const MeanPlane p = mean_plane(loop);
   TopoDS_Face face;

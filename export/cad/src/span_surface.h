@@ -28,6 +28,6 @@ std::vector<std::vector<Vec3>> region_loops(const std::vector<SmoothBoundary>& c
 // fitted to the loop's heights over that plane. Throws TopologyError naming
 // `name` when the loop strays from the patch by more than a quarter of its
 // size (it is too twisted for one smooth surface).
-TopoDS_Face span_face(const std::vector<Vec3>& loop, double diagonal, const std::string& name);
+TopoDS_Face span_face(const std::vector<Vec3>& loop, const std::string& name);
 
 }  // namespace shotpaint
