@@ -9,9 +9,12 @@ swapped every repetition), N times each in the same run, and prints medians
   split    the split from the boundary curves to the bodies. Shotpaint: the
            steps of its report between tracing and the checks (curves put on
            the faces, imprint, face materials, thicken, Booleans; or sweep and
-           Booleans). FreeCAD: B-spline, projection, Boolean fragments, face
+           Booleans; then the bodies' faces cut at their spans so that
+           FreeCAD's Shape.Volume is right, also shown alone as "of which
+           faces"). FreeCAD: B-spline, projection, Boolean fragments, face
            selection, offset, Common/Cut; or B-spline, extrude, slice,
-           classify. Reading the part is left out of both; shotpaint's
+           classify. Reading the part and writing the bodies are left out
+           of both; shotpaint's
            tessellating, painting and tracing (which make the curves FreeCAD
            is given) are listed apart.
   check    each route's own checks of its result, which differ: shotpaint
@@ -41,6 +44,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PARTS = ["toothbrush", "screw", "linkrods"]
 MODES = ["skin", "cut"]
 READ = {"reading the part"}
+WRITE = {"writing", "writing the report"}
+# Cutting the bodies' faces at their spans, so that FreeCAD measures them right:
+# part of the split (timed in it), also shown on its own.
+FACES = "cutting faces at their spans, for FreeCAD's volumes"
 PREPARE = {"tessellating", "painting", "filtering sharp corners",
            "tracing and smoothing the boundaries"}
 
@@ -73,8 +80,11 @@ def run_ours(args, case, mode, folder):
     result["read_seconds"] = sum(s["seconds"] for s in steps if s["step"] in READ)
     result["prepare_seconds"] = sum(s["seconds"] for s in steps if s["step"] in PREPARE)
     result["check_seconds"] = sum(s["seconds"] for s in steps if is_check(s["step"]))
+    result["write_seconds"] = sum(s["seconds"] for s in steps if s["step"] in WRITE)
     result["split_seconds"] = sum(s["seconds"] for s in steps
-                                  if s["step"] not in READ | PREPARE and not is_check(s["step"]))
+                                  if s["step"] not in READ | PREPARE | WRITE
+                                  and not is_check(s["step"]))
+    result["faces_seconds"] = sum(s["seconds"] for s in steps if s["step"] == FACES)
     result["bodies"] = r["bodies"]
     result["volume_sum_error"] = r["volume_sum_error"]
     result["overlap_volume"] = r["overlap_volume"]
@@ -176,7 +186,8 @@ def main():
                    "thickness": case["thickness"], "direction": case["direction"], "runs": runs}
             for route, rs in runs.items():
                 row[route] = {key: spread(ok_values(rs, key + "_seconds"))
-                              for key in ("split", "check", "process", "read", "prepare", "write")}
+                              for key in ("split", "faces", "check", "process", "read", "prepare",
+                                          "write")}
                 row[route]["failures"] = [r.get("failure") for r in rs if not r.get("ok")]
             ours, theirs = row["shotpaint"], row["freecad"]
             for key in ("split", "process"):
@@ -186,14 +197,16 @@ def main():
 
     print()
     print("medians [min-max] in seconds over %d runs; ratio = FreeCAD / shotpaint" % args.runs)
-    header = ("part", "mode", "shotpaint split", "FreeCAD split", "ratio", "shotpaint check",
+    header = ("part", "mode", "shotpaint split", "of which faces", "FreeCAD split", "ratio",
+              "shotpaint check",
               "FreeCAD check", "shotpaint process", "FreeCAD process", "failures")
     lines = [header]
     for row in results:
         o, f = row["shotpaint"], row["freecad"]
         fails = ["shotpaint %d/%d" % (len(o["failures"]), args.runs)] if o["failures"] else []
         fails += ["FreeCAD %d/%d" % (len(f["failures"]), args.runs)] if f["failures"] else []
-        lines.append((row["part"], row["mode"], shown(o["split"]), shown(f["split"]),
+        lines.append((row["part"], row["mode"], shown(o["split"]), shown(o["faces"]),
+                      shown(f["split"]),
                       "%.2f" % row["split_ratio"] if "split_ratio" in row else "-",
                       shown(o["check"]), shown(f["check"]), shown(o["process"]),
                       shown(f["process"]), ", ".join(fails) or "none"))

@@ -19,8 +19,10 @@ add_library(shotpaint_cad
   src/brep_tessellation.cpp
   src/brep_text.cpp
   src/cut_split.cpp
+  src/edge_curve_segments.cpp
   src/curve_edges.cpp
   src/curve_step.cpp
+  src/measurable_faces.cpp
   src/section_loft.cpp
   src/skin_tool.cpp
   src/span_surface.cpp

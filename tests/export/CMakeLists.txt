@@ -32,6 +32,8 @@ add_executable(cad_tests
   cad/brep_tessellation_test.cpp
   cad/brep_text_test.cpp
   cad/curve_step_test.cpp
+  cad/edge_curve_segments_test.cpp
+  cad/measurable_faces_test.cpp
   cad/section_loft_test.cpp
   cad/skin_tool_test.cpp
   cad/split_painted_part_test.cpp

@@ -52,15 +52,15 @@ def test_a_painted_box_splits_into_a_skin_and_a_substrate_freecad_accepts(Part, 
     bodies = split.bodies()
     assert len(bodies) == 2 and bodies[1]["color"] == "#2060c0"
     volumes = []
-    for body in bodies:
+    for body, measured in zip(bodies, report["bodies"]):
         shape = Part.Shape()
         shape.importBrepFromString(body["brep"])
         assert shape.isValid() and len(shape.Solids) == 1
+        # FreeCAD's own Shape.Volume (a plain Gauss rule) agrees with the
+        # split's adaptive one: the bodies' faces are cut at their spans.
+        assert shape.Volume == pytest.approx(measured["volume"], rel=1e-6)
         volumes.append(shape.Volume)
-    # FreeCAD's Shape.Volume integrates with fixed Gauss points, which is
-    # coarse on the skin's B-spline walls; the split's own check (adaptive,
-    # 1e-9 per face) is the one held to 1e-9 above.
-    assert sum(volumes) == pytest.approx(80 * 40 * 20, rel=1e-4)
+    assert sum(volumes) == pytest.approx(80 * 40 * 20, rel=1e-6)
     # The skin is 2 thick under the dab: its volume is its area times 2.
     area = painting.material_areas()[1]
     assert volumes[1] == pytest.approx(2.0 * area, rel=0.05)
@@ -163,6 +163,39 @@ def test_touching_regions_over_a_fillet_get_skins_that_meet(Part, tmp_path):
     assert report["overlap_volume"] < 1e-6 * report["input_volume"]
     for skin in report["skin_thickness"]:
         assert skin["median"] == pytest.approx(1.0, rel=0.01)
+
+
+SCREW = "/usr/share/opencascade/data/step/screw.step"  # Debian's occt-misc
+
+
+@pytest.mark.parametrize("mode", ["skin", "cut"])
+def test_freecad_measures_every_body_as_the_report_does(Part, tmp_path, mode):
+    # OCCT's sample screw with a pad on its shank (bench/split_vs_freecad.py's
+    # case): the skin's side wall is one spline of many spans round the
+    # border, where FreeCAD's Shape.Volume was 13 % off. Both routes a
+    # designer meets: the bodies as the workbench hands them over (BRep
+    # text), and the STEP file opened in FreeCAD.
+    if not os.path.exists(SCREW):
+        pytest.skip("occt-misc (OCCT's sample parts) is not installed")
+    part = shotpaint.CadPart.read(SCREW)
+    painting = part.tessellate()
+    painting.paint([[-22.898, -0.826, z] for z in np.arange(-20.0, -12.9, 1.0)], radius=2.5,
+                   material=1)
+    split = part.split(painting, mode=mode, thickness=1.0, direction=[-1.0, 0.0, 0.0])
+    report = split.report()
+    assert len(report["bodies"]) == 2
+    for body, measured in zip(split.bodies(), report["bodies"]):
+        shape = Part.Shape()
+        shape.importBrepFromString(body["brep"])
+        assert shape.isValid()
+        assert shape.Volume == pytest.approx(measured["volume"], rel=1e-6), measured["name"]
+    split.write_step(tmp_path / "bodies.step")
+    read = Part.Shape()
+    read.read(str(tmp_path / "bodies.step"))
+    assert len(read.Solids) == 2
+    for solid, measured in zip(read.Solids, report["bodies"]):
+        assert solid.isValid()
+        assert solid.Volume == pytest.approx(measured["volume"], rel=1e-6), measured["name"]
 
 
 def test_text_that_is_not_brep_is_a_parse_error():

@@ -23,6 +23,7 @@
 #include <XCAFDoc_ShapeTool.hxx>
 #include <string>
 
+#include "edge_curve_segments.h"
 #include "occt_console.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
@@ -100,7 +101,8 @@ void fill_document(const Handle(TDocStd_Document) & doc, const BrepPart::Impl& p
   const Handle(XCAFDoc_MaterialTool) materials = XCAFDoc_DocumentTool::MaterialTool(doc->Main());
   for (int s = 1; s <= part.solids.Extent(); ++s) {
     const BrepBodyInfo& info = part.bodies[static_cast<std::size_t>(s - 1)];
-    const TDF_Label label = shapes->AddShape(part.solids(s), Standard_False);
+    const TDF_Label label =
+        shapes->AddShape(with_edge_curve_segments(part.solids(s)), Standard_False);
     TDataStd_Name::Set(label,
                        TCollection_ExtendedString(body_name(info, s).c_str(), Standard_True));
     if (const auto c = display_color(info)) {

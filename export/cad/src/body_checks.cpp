@@ -31,6 +31,7 @@
 #include <Geom_SurfaceOfLinearExtrusion.hxx>
 #include <Geom_ToroidalSurface.hxx>
 #include <IntCurvesFace_ShapeIntersector.hxx>
+#include <OSD_Parallel.hxx>
 #include <Poly_Triangulation.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -39,6 +40,7 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopoDS_Vertex.hxx>
 #include <algorithm>
 #include <cmath>
 #include <gp_Lin.hxx>
@@ -231,9 +233,44 @@ std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape) {
 }
 
 double volume_of(const TopoDS_Shape& shape) {
-  GProp_GProps props;
-  BRepGProp::VolumeProperties(shape, props);
-  return props.Mass();
+  // BRepGProp::VolumeProperties's rule face by face, about the point it
+  // takes (the mean of the vertices as an explorer meets them: the plain
+  // rule's error depends on it), with the faces shared out between cores.
+  gp_XYZ centre(0.0, 0.0, 0.0);
+  int vertices = 0;
+  for (TopExp_Explorer e(shape, TopAbs_VERTEX); e.More(); e.Next(), ++vertices) {
+    centre += BRep_Tool::Pnt(TopoDS::Vertex(e.Current())).XYZ();
+  }
+  if (vertices > 0) centre /= vertices;
+  std::vector<TopoDS_Face> faces;
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    if (BRep_Tool::Surface(face).IsNull() || vertices == 0) {  // triangles only: OCCT's own way
+      GProp_GProps props;
+      BRepGProp::VolumeProperties(shape, props);
+      return props.Mass();
+    }
+    const TopAbs_Orientation o = face.Orientation();
+    if (o == TopAbs_FORWARD || o == TopAbs_REVERSED) faces.push_back(face);
+  }
+  std::vector<double> share(faces.size(), 0.0);
+  OSD_Parallel::For(0, static_cast<int>(faces.size()), [&](int i) {
+    const TopoDS_Face& face = faces[static_cast<std::size_t>(i)];
+    BRepGProp_Face surface;
+    surface.Load(face);
+    BRepGProp_Vinert gauss;
+    gauss.SetLocation(gp_Pnt(centre));
+    if (face.NbChildren() == 0) {
+      gauss.Perform(surface);
+    } else {
+      BRepGProp_Domain boundary(face);
+      gauss.Perform(surface, boundary);
+    }
+    share[static_cast<std::size_t>(i)] = gauss.Mass();
+  });
+  double volume = 0.0;
+  for (double v : share) volume += v;
+  return volume;
 }
 
 double accurate_volume(const TopoDS_Shape& shape) { return volume_about(shape, middle_of(shape)); }

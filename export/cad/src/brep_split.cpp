@@ -27,6 +27,7 @@
 #include "body_checks.h"
 #include "curve_edges.h"
 #include "cut_split.h"
+#include "measurable_faces.h"
 #include "occt_part.h"
 #include "shotpaint/geometry/errors.h"
 #include "shotpaint/geometry/paint/triangle_bvh.h"
@@ -260,8 +261,11 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
                         ? skin_split(part, mesh, painted, curves, materials, options)
                         : cut_split(part, mesh, painted, curves, materials, options);
     step(options, "checking the bodies");
-    BrepSplitResult result{
-        make_bodies(pieces.solids, std::move(pieces.info)), {}, std::move(pieces.thickness)};
+    // Checked as cut, where most faces are still the part's own and are
+    // integrated once; the bodies handed out have the same geometry with
+    // faces cut where FreeCAD's volume needs it (with_measurable_faces
+    // checks each again: valid, closed, and its volume as before).
+    BrepSplitResult result{make_bodies(pieces.solids, pieces.info), {}, pieces.thickness};
     result.report = check_bodies(result.bodies, part.impl().shape);
     for (const BodyReport& b : result.report.bodies) {
       if (!b.valid || !b.closed) {
@@ -280,6 +284,11 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
       throw TopologyError("split: the bodies overlap by " + number(r.overlap_volume) +
                           " (the checks ask for none)");
     }
+    step(options, "cutting faces at their spans, for FreeCAD's volumes");
+    for (std::size_t i = 0; i < pieces.solids.size(); ++i) {
+      pieces.solids[i] = with_measurable_faces(pieces.solids[i], r.bodies[i].volume);
+    }
+    result.bodies = make_bodies(pieces.solids, std::move(pieces.info));
     return result;
   } catch (const Standard_Failure& e) {
     throw TopologyError(std::string("split: OpenCASCADE failed: ") + e.GetMessageString());

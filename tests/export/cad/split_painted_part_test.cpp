@@ -120,7 +120,8 @@ TEST(SplitPaintedPart, SameBodiesAsItsStepsTakenOneByOne) {
   EXPECT_EQ(steps[0], "filtering sharp corners");
   EXPECT_EQ(steps[1], "tracing and smoothing the boundaries");
   EXPECT_EQ(steps[2], "checking the part and the painting");
-  EXPECT_EQ(steps.back(), "checking the bodies");
+  EXPECT_EQ(steps[steps.size() - 2], "checking the bodies");
+  EXPECT_EQ(steps.back(), "cutting faces at their spans, for FreeCAD's volumes");
 }
 
 TEST(SplitPaintedPart, RefusesAPaintingOfAnotherPartBeforeAnyWork) {
