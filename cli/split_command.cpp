@@ -203,7 +203,8 @@ void add_split_command(CLI::App& app) {
   cmd->add_option("--surface", args->surface,
                   "Cut mode: sweep (each boundary swept along the direction), span (a plane or "
                   "smooth patch across each loop of the borders: an end cut off, a band's "
-                  "slice; CAD parts only), auto (the sweep where it can cut, else the span)")
+                  "slice; on a mesh, a faired patch across each region's one border loop), auto (the "
+                  "sweep where it can cut, else the span)")
       ->capture_default_str();
   cmd->add_option(
          "-o,--output", args->output,

@@ -138,8 +138,9 @@ def split_mesh(painting, materials=(), mode="skin", thickness=1.5, direction=Non
     """Split a painted closed mesh (a scan) into bodies with CGAL: sharp
     corners filtered, the boundaries smoothed and the regions repainted to
     them, as ``shotpaint split`` does with a mesh (the painting itself is not
-    changed). Arguments as :meth:`CadPart.split` (a mesh has no spanning
-    surfaces yet: "span" is refused). Returns a :class:`MeshSplit`."""
+    changed). Arguments as :meth:`CadPart.split`; on a mesh, ``surface="span"``
+    closes each painted patch bordering only the substrate along one loop
+    with a faired surface across that loop. Returns a :class:`MeshSplit`."""
     return MeshSplit(_shotpaint.split_mesh(painting.kernel, list(materials), mode,
                                            float(thickness), _direction(direction), surface))
 

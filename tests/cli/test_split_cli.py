@@ -194,7 +194,7 @@ class SplitCliTest(unittest.TestCase):
         closed = self.out("closed.stl")
         write_binary_stl(closed, box_triangles((0, 0, 0), BOX))
         self.expect_refused([closed, "--strokes", s, "--mode", "cut", "--surface", "span", "-o",
-                             self.out("m.3mf")], ["sweeps only"])
+                             self.out("m.3mf")], ["cuts nothing off", "--surface sweep"])
         broken = self.out("broken.step")
         with open(broken, "w") as f:
             f.write("ISO-10303-21;\nHEADER;\nnot really\n")

@@ -49,9 +49,11 @@ gtest_discover_tests(cad_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(mesh_split_tests
   mesh_split/mesh_split_test.cpp
+  mesh_split/span_patch_test.cpp
   mesh_split/split_painted_mesh_test.cpp
 )
-target_include_directories(mesh_split_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_include_directories(mesh_split_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests
+  ${CMAKE_SOURCE_DIR}/export/mesh_split/src)
 target_link_libraries(mesh_split_tests PRIVATE shotpaint_mesh_split shotpaint_io GTest::gtest_main)
 target_compile_definitions(mesh_split_tests PRIVATE
   SHOTPAINT_MESH_DIR="${SHOTPAINT_MESH_DIR}" SHOTPAINT_TEST_TMP="${SHOTPAINT_EXPORT_TEST_TMP}")

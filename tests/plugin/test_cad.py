@@ -241,3 +241,28 @@ def test_a_painted_closed_mesh_splits_with_cgal(tmp_path):
     assert len(os.listdir(tmp_path / "stl")) == 2
     with pytest.raises(shotpaint.InvalidInputError, match="thickness"):
         shotpaint.split_mesh(painting, thickness=0.0)
+
+
+def test_a_painted_end_of_a_mesh_is_cut_off_by_a_surface_spanning_its_border():
+    # The box mesh's end (x = 80, a 40 x 20 face) under a dab wider than it:
+    # the border runs round the four sides at x = 50 to 62, no sweep along
+    # the end's normal cuts (the region wraps round), and auto spans the
+    # border with a faired patch (CGAL's hole filling) inside the box.
+    painting = shotpaint.Painting(*box_mesh(BOX))
+    assert painting.paint([[80.0, 20.0, 10.0]], radius=30.0, material=1)["contact"]
+    bodies = {}
+    for surface in ("span", "auto"):
+        split = shotpaint.split_mesh(painting, mode="cut", surface=surface)
+        report = split.report()
+        assert [b["name"] for b in report["bodies"]] == ["substrate", "Paint 1 (cut)"]
+        assert all(b["closed"] and b["valid"] for b in report["bodies"])
+        assert report["volume_sum_error"] < 1e-9 and report["overlap_volume"] < 1e-6
+        end = report["bodies"][1]["volume"]
+        assert 40 * 20 * (80 - 62) < end < 40 * 20 * (80 - 50)
+        points = split.bodies()[1]["points"]
+        assert points[:, 0].min() > 49.0 and points[:, 0].max() == pytest.approx(80.0)
+        bodies[surface] = end
+    assert bodies["auto"] == pytest.approx(bodies["span"], rel=1e-12)
+    # The sweep alone cannot cut it (here its tube grazes the box's edge).
+    with pytest.raises(shotpaint.Error, match="cut of 'Paint 1'"):
+        shotpaint.split_mesh(painting, mode="cut", surface="sweep")

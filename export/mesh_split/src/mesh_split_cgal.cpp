@@ -19,7 +19,9 @@
 
 #include "shotpaint/export/mesh_split/mesh_split.h"
 #include "shotpaint/geometry/errors.h"
+#include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "skin_tool.h"
+#include "span_bodies.h"
 #include "sweep_tube.h"
 
 namespace shotpaint {
@@ -43,6 +45,14 @@ constexpr double kTubeLayerEdges = 16.0;
 constexpr double kEmptyFraction = 1e-9;
 // Edges shorter than this fraction of the part's diagonal are rounding noise.
 constexpr double kNeedleFraction = 1e-10;
+// A painted triangle lies on its body when its middle is this fraction of
+// the part's diagonal from it; a cut may leave this share of the area along
+// a region's border
+// elsewhere before the cut counts as wrong.
+constexpr double kOnSurfaceFraction = 1e-6;
+constexpr double kStrayShare = 0.25;
+// A triangle faces along a sweep when the cosine to it is above this.
+constexpr double kFacingCosine = 0.1;
 
 std::string number(double x) {
   std::ostringstream out;
@@ -342,7 +352,8 @@ void split_skins(const TriangleMesh& part, const LeafMesh& painted, double thick
 }
 
 void split_cuts(const std::vector<CutRegion>& regions, const std::vector<SmoothBoundary>& curves,
-                const MaterialTable& materials, const TriangleMesh& part, SplitState& state) {
+                const MaterialTable& materials, const TriangleMesh& part,
+                const std::vector<Material>& painted_materials, SplitState& state) {
   const double diagonal = bounding_box(part).diagonal();
   double edges = 0.0;
   for (const Tri& t : part.triangles)
@@ -394,6 +405,88 @@ void split_cuts(const std::vector<CutRegion>& regions, const std::vector<SmoothB
             step);
       take_piece(state, region.material, holes, false, step);
     }
+  }
+  // A sweep cuts right only where, seen along it, the border encloses its
+  // region. A region reaching round the part's outline (a cap past the
+  // equator) counts as a hole of the outline seen along the sweep, and its
+  // body comes out as the ring outside the column. So the painted triangles
+  // facing along their region's sweep (the side it is cut from) must lie on
+  // their own body; those facing away may rightly go with another's column
+  // (the floor under an unpainted hole's column).
+  std::map<Material, std::vector<Vec3>> directions;
+  for (const CutRegion& region : regions) directions[region.material].push_back(region.direction);
+  for (const auto& [m, body] : state.bodies) {
+    const TriangleMesh plain = to_plain(body);
+    const TriangleBvh surface(plain);  // keeps a reference to the mesh
+    double area = 0.0, stray = 0.0;
+    for (std::size_t t = 0; t < part.triangles.size(); ++t) {
+      if (painted_materials[t] != m) continue;
+      const Tri& tri = part.triangles[t];
+      const Vec3 a = part.positions[tri[0]], b = part.positions[tri[1]], c = part.positions[tri[2]];
+      const Vec3 n = (b - a).cross(c - a);
+      const double s = 0.5 * n.norm();
+      bool facing = false;
+      for (const Vec3& d : directions[m]) facing = facing || n.dot(d) > kFacingCosine * 2.0 * s;
+      if (!facing) continue;
+      area += s;
+      if (surface.closest_point((a + b + c) / 3.0).distance > kOnSurfaceFraction * diagonal)
+        stray += s;
+    }
+    if (stray > kStrayShare * area) {
+      std::ostringstream out;
+      out << "cut of '" << materials.at(m).name << "': the sweep leaves "
+          << std::lround(100.0 * stray / area)
+          << " % of the region's surface facing it outside the region's body (seen along the "
+             "sweep, the border does not enclose the region: it reaches round the part's "
+             "outline); span its border (--surface span) or give another direction";
+      throw TopologyError(out.str());
+    }
+  }
+}
+
+struct Unfaired {};  // a faired span crossed the part's surface: try it unfaired
+
+// Cut by spanning surfaces: the bodies come assembled (span_bodies.h); here
+// each is checked to be a closed surface free of self-intersections, which
+// says whether every spanning surface stays inside the part.
+void split_spans(const TriangleMesh& part, const LeafMesh& painted, const MaterialTable& materials,
+                 SplitState& state, bool fair = true) {
+  const SpannedBodies spanned =
+      split_by_spanning_surfaces(part, painted.materials, materials, fair);
+  auto checked = [&](const TriangleMesh& plain, const std::string& what) {
+    // Measured first on the plain triangles: a region lying flat and its
+    // span may share whole triangles, which no halfedge mesh holds.
+    double six = 0.0;
+    for (const Tri& t : plain.triangles)
+      six += plain.positions[t[0]].dot(plain.positions[t[1]].cross(plain.positions[t[2]]));
+    if (six / 6.0 <= state.empty_volume) {
+      throw InvalidInputError("the surface spanning the border of " + what +
+                              " cuts nothing off (the region lies flat, its own spanning "
+                              "surface); sweep it (--surface sweep) or use skin mode");
+    }
+    Mesh mesh;
+    if (const auto bad = to_cgal(plain, mesh); bad || !CGAL::is_closed(mesh)) {
+      throw TopologyError("the surfaces spanning the regions' borders do not close " + what +
+                          (bad ? " (near " + text(plain.positions[plain.triangles[*bad][0]]) + ")"
+                               : std::string()));
+    }
+    if (const auto at = self_intersection(mesh)) {
+      if (fair) throw Unfaired{};
+      throw TopologyError("the surface spanning the border of " + what +
+                          " crosses the part's surface near " + text(*at) +
+                          " (the border winds too far from one smooth surface, or the part is "
+                          "thin there); sweep it (--surface sweep) or use skin mode");
+    }
+    return mesh;
+  };
+  try {
+    for (const auto& [m, plain] : spanned.bodies)
+      state.bodies[m] = checked(plain, "the " + materials.at(m).name + " region");
+    state.remaining = checked(spanned.substrate, "the substrate");
+  } catch (const Unfaired&) {
+    // The faired patches crossed the surface: the same without fairing.
+    state.bodies.clear();
+    split_spans(part, painted, materials, state, false);
   }
 }
 
@@ -451,11 +544,6 @@ void check_inputs(const LeafMesh& painted, const SplitOptions& options) {
                               std::to_string(kMaterialCount - 1));
   }
   check_split_options(options, bounding_box(mesh), "split");
-  if (options.mode == SplitMode::kCut && options.surface == CutSurface::kSpan) {
-    throw InvalidInputError(
-        "split: a mesh is cut by sweeps only (no spanning surfaces for meshes yet); use "
-        "--surface sweep or auto, or skin mode");
-  }
 }
 
 }  // namespace
@@ -473,18 +561,34 @@ MeshSplitResult split_mesh(const LeafMesh& painted, const std::vector<SmoothBoun
                             "' covers the whole part: nothing would be left of the substrate");
   const Box3 box = bounding_box(painted.mesh);
   const Mesh part = checked_part(painted.mesh);
-  std::vector<CutRegion> regions;
-  if (options.mode == SplitMode::kCut)
-    regions = plan_cut_regions(curves, painted, options.direction, materials);
   const TriangleMesh oriented = to_plain(part);
   SplitState state;
   state.remaining = part;
   const double input_volume = volume(part);
   state.empty_volume = kEmptyFraction * input_volume;
-  if (options.mode == SplitMode::kSkin)
+  if (options.mode == SplitMode::kSkin) {
     split_skins(oriented, painted, options.thickness, materials, state);
-  else
-    split_cuts(regions, curves, materials, oriented, state);
+  } else if (options.surface == CutSurface::kSpan) {
+    split_spans(oriented, painted, materials, state);
+  } else {
+    try {
+      const std::vector<CutRegion> regions =
+          plan_cut_regions(curves, painted, options.direction, materials);
+      split_cuts(regions, curves, materials, oriented, painted.materials, state);
+    } catch (const Error& sweep) {
+      if (options.surface != CutSurface::kAuto) throw;
+      // Auto: where no sweep cuts, the surfaces spanning the borders may.
+      report_step(options, std::string("spanning each region's border instead (") +
+                               sweep.what() + ")");
+      state = SplitState{part, {}, state.empty_volume};
+      try {
+        split_spans(oriented, painted, materials, state);
+      } catch (const Error& span) {
+        throw InvalidInputError(std::string(sweep.what()) +
+                                "; and spanning the borders instead failed too: " + span.what());
+      }
+    }
+  }
   if (volume(state.remaining) <= state.empty_volume)
     throw TopologyError(
         "nothing is left of the substrate: the painted regions take the whole volume");

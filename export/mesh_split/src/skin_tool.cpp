@@ -8,12 +8,10 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "halfedges.h"
+
 namespace shotpaint {
 namespace {
-
-std::uint64_t directed_key(std::uint32_t from, std::uint32_t to) {
-  return (static_cast<std::uint64_t>(from) << 32) | to;
-}
 
 std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t i) {
   while (parent[i] != i) {

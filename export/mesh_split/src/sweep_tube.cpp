@@ -10,6 +10,8 @@
 
 #include "shotpaint/geometry/errors.h"
 
+#include "halfedges.h"
+
 namespace shotpaint {
 namespace {
 
@@ -72,10 +74,6 @@ struct BorderLoop {
   std::vector<Vec3> points;
   std::vector<Vec3> left_centroids;  // per edge, the centroid of the triangle on its left
 };
-
-std::uint64_t directed_key(std::uint32_t from, std::uint32_t to) {
-  return (static_cast<std::uint64_t>(from) << 32) | to;
-}
 
 // The closed loops of edges between a triangle of `left` and one of `right`,
 // each walked along its left triangles' edges (so `left` lies on its left).

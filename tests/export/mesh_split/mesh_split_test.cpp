@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -489,6 +490,82 @@ TEST(MeshSplitCut, PaintedCapOnSphereThroughTheWholePipeline) {
   expect_thickness(skin_result.bodies[1], painted.mesh, 0.3, 0.02);
 }
 
+SplitOptions span() {
+  SplitOptions o = cut();
+  o.surface = CutSurface::kSpan;
+  return o;
+}
+
+// The volume of the ball of `radius` above the plane at height h.
+double cap_volume(double radius, double h) {
+  const double depth = radius - h;
+  return std::numbers::pi * depth * depth * (3.0 * radius - depth) / 3.0;
+}
+
+TEST(MeshSplitSpan, ASphereCapIsCutOffByTheSurfaceSpanningItsBorder) {
+  const double radius = 5.0;
+  const PaintedPart part = paint_dab(make_icosphere(radius, 4), Vec3(0, 0, radius), 4.0);
+  ASSERT_EQ(part.curves.size(), 1u);
+  const double input = signed_volume(part.painted.mesh);
+  const MeshSplitResult result = timed_split("sphere span", part.painted, part.curves, span());
+  const auto volumes = expect_sound(result, input);
+  // The border is a circle at the height where the dab's sphere meets the
+  // ball (within a leaf): the cap above its mean plane, as the span is
+  // nearly that plane.
+  double mean = 0.0;
+  for (const Vec3& p : part.curves[0].points) mean += p.z();
+  mean /= static_cast<double>(part.curves[0].points.size());
+  EXPECT_NEAR(volumes.at("TPE grip (cut)"), cap_volume(radius, mean),
+              0.03 * cap_volume(radius, mean));
+  // The cut body holds the painted cap and the span below it, nothing else.
+  EXPECT_NEAR(bounding_box(result.bodies[1].mesh).min.z(), mean, 0.3);
+}
+
+TEST(MeshSplitSpan, AutoSpansWhereNoSweepCuts) {
+  // A cap reaching below the equator: seen along its mean normal (+z) the
+  // painting reaches past its border, so the sweep took the border for a
+  // hole and gave the region the ring outside the column (1.06 of 310). The
+  // sweep's own check now finds the cap's top off the region's body, and
+  // auto spans the border instead.
+  const double radius = 5.0;
+  const PaintedPart part = paint_dab(make_icosphere(radius, 4), Vec3(0, 0, radius), 8.0);
+  ASSERT_EQ(part.curves.size(), 1u);
+  std::vector<std::string> steps;
+  SplitOptions o = cut();
+  o.on_step = [&](const std::string& s) { steps.push_back(s); };
+  const double input = signed_volume(part.painted.mesh);
+  const MeshSplitResult result = split_mesh(part.painted, part.curves, named_materials(), o);
+  const auto volumes = expect_sound(result, input);
+  double mean = 0.0;
+  for (const Vec3& p : part.curves[0].points) mean += p.z();
+  mean /= static_cast<double>(part.curves[0].points.size());
+  ASSERT_LT(mean, 0.0);
+  EXPECT_NEAR(volumes.at("TPE grip (cut)"), cap_volume(radius, mean),
+              0.03 * cap_volume(radius, mean));
+  EXPECT_TRUE(std::any_of(steps.begin(), steps.end(), [](const std::string& s) {
+    return s.find("spanning each region's border instead") != std::string::npos;
+  }));
+}
+
+TEST(MeshSplitSpan, RegionsNoOneSurfaceClosesAreRefusedWithTheReason) {
+  // A band round the box: two border loops.
+  LeafMesh box = as_leaf_mesh(make_grid_box({10, 10, 4}));
+  paint_where(box, 1, [](const Vec3& c) { return c.z() > 1.0 && c.z() < 3.0; });
+  std::string m = error_of([&] { split_mesh(box, {}, named_materials(), span()); });
+  EXPECT_NE(m.find("more than one border loop"), std::string::npos) << m;
+  // Two regions that touch.
+  LeafMesh two = as_leaf_mesh(make_grid_box({10, 10, 4}));
+  paint_where(two, 1, [](const Vec3& c) { return on_top_within(c, 2, 5, 2, 8); });
+  paint_where(two, 2, [](const Vec3& c) { return on_top_within(c, 5, 8, 2, 8); });
+  m = error_of([&] { split_mesh(two, {}, named_materials(), span()); });
+  EXPECT_NE(m.find("borders the S logo region"), std::string::npos) << m;
+  // A square on the flat top is its own spanning surface.
+  LeafMesh flat = as_leaf_mesh(make_grid_box({10, 10, 4}));
+  paint_where(flat, 1, [](const Vec3& c) { return on_top_within(c, 3, 7); });
+  m = error_of([&] { split_mesh(flat, {}, named_materials(), span()); });
+  EXPECT_NE(m.find("cuts nothing off"), std::string::npos) << m;
+}
+
 TEST(MeshSplitInput, BadOptionsAreRefusedByName) {
   LeafMesh box = as_leaf_mesh(make_grid_box({10, 10, 4}));
   paint_where(box, 1, [](const Vec3& c) { return on_top_within(c, 3, 7); });
@@ -589,6 +666,40 @@ TEST(MeshSplitRealMesh, PaintedMeshesThroughThePipeline) {
         timed_split((std::string(name) + " cut").c_str(), part.painted, part.curves, cut());
     expect_sound(cut_result, input);
   }
+}
+
+TEST(MeshSplitRealMesh, ALargeDabOnAScanIsCutOffAlongTheSurfaceSpanningItsBorder) {
+  // A dab of 0.3 of the diagonal over the cow's back: no sweep along the
+  // region's mean normal cuts it, so auto spans its border, as span does.
+  const TriangleMesh mesh = read_mesh(SHOTPAINT_MESH_DIR "/spot.obj");
+  const double diagonal = bounding_box(mesh).diagonal();
+  const PaintedPart part = paint_dab(mesh, top_of_middle(mesh), 0.3 * diagonal);
+  const double input = signed_volume(part.painted.mesh);
+  SplitOptions sweep = cut();
+  sweep.surface = CutSurface::kSweep;
+  std::string why;
+  try {
+    split_mesh(part.painted, part.curves, named_materials(), sweep);
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  EXPECT_NE(why.find("cut of 'TPE grip'"), std::string::npos) << why;
+  std::printf("[ measured ] spot, large dab, sweep: %s\n", why.c_str());
+  const MeshSplitResult automatic =
+      timed_split("spot, large dab, auto", part.painted, part.curves, cut());
+  const MeshSplitResult spanned =
+      timed_split("spot, large dab, span", part.painted, part.curves, span());
+  const double cap = expect_sound(spanned, input).at("TPE grip (cut)");
+  EXPECT_DOUBLE_EQ(expect_sound(automatic, input).at("TPE grip (cut)"), cap);
+  std::printf("[ measured ] spot, large dab: the cap %.4f of %.4f\n", cap, input);
+  // The cap is the painted surface and the span under it: a share of the
+  // cow, over its back (up is +y), reaching to the dab's top and not down
+  // to the cow's feet.
+  EXPECT_GT(cap, 0.05 * input);
+  EXPECT_LT(cap, 0.6 * input);
+  const Box3 body = bounding_box(spanned.bodies[1].mesh), cow = bounding_box(mesh);
+  EXPECT_GE(body.max.y(), top_of_middle(mesh).y() - 1e-3 * diagonal);
+  EXPECT_GT(body.min.y(), cow.min.y() + 0.1 * (cow.max.y() - cow.min.y()));
 }
 
 TEST(MeshSplitRealMesh, BunnyWithHolesIsRefused) {
