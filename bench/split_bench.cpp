@@ -72,7 +72,7 @@ std::string step_key(const std::string& name) {
       {"splitting the faces", "imprint"},
       {"finding each face", "faces"},
       {"thickening", "thicken"},
-      {"cutting faces at their spans", "measurable_faces"},
+      {"cutting faces for", "measurable_faces"},
       {"cutting the", "boolean"},
       {"cutting out", "boolean"},
       {"sweeping", "sweep"},

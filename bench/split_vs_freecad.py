@@ -47,7 +47,7 @@ READ = {"reading the part"}
 WRITE = {"writing", "writing the report"}
 # Cutting the bodies' faces at their spans, so that FreeCAD measures them right:
 # part of the split (timed in it), also shown on its own.
-FACES = "cutting faces at their spans, for FreeCAD's volumes"
+FACES = "cutting faces for FreeCAD's volumes"
 PREPARE = {"tessellating", "painting", "filtering sharp corners",
            "tracing and smoothing the boundaries"}
 

@@ -284,7 +284,7 @@ BrepSplitResult split_part(const BrepPart& part, const TessellatedPart& mesh,
       throw TopologyError("split: the bodies overlap by " + number(r.overlap_volume) +
                           " (the checks ask for none)");
     }
-    step(options, "cutting faces at their spans, for FreeCAD's volumes");
+    step(options, "cutting faces for FreeCAD's volumes");
     for (std::size_t i = 0; i < pieces.solids.size(); ++i) {
       pieces.solids[i] = with_measurable_faces(pieces.solids[i], r.bodies[i].volume);
     }

@@ -121,7 +121,7 @@ TEST(SplitPaintedPart, SameBodiesAsItsStepsTakenOneByOne) {
   EXPECT_EQ(steps[1], "tracing and smoothing the boundaries");
   EXPECT_EQ(steps[2], "checking the part and the painting");
   EXPECT_EQ(steps[steps.size() - 2], "checking the bodies");
-  EXPECT_EQ(steps.back(), "cutting faces at their spans, for FreeCAD's volumes");
+  EXPECT_EQ(steps.back(), "cutting faces for FreeCAD's volumes");
 }
 
 TEST(SplitPaintedPart, RefusesAPaintingOfAnotherPartBeforeAnyWork) {
