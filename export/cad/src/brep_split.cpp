@@ -208,6 +208,10 @@ TakenOut take_out(const BrepPart& part, const Imprinted& imprinted,
   return out;
 }
 
+// A skin this share of the tightest convex radius under it, or thicker, is
+// said to fold there when no skin tool is sound.
+constexpr double kFoldingShare = 0.9;
+
 Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafMesh& painted,
                   const std::vector<SmoothBoundary>& curves, const MaterialTable& materials,
                   const SplitOptions& o) {
@@ -219,6 +223,17 @@ Pieces skin_split(const BrepPart& part, const TessellatedPart& mesh, const LeafM
     step(o, "thickening the " + materials.at(m).name + " skin");
     const std::optional<TopoDS_Shape> tool = skin_tool(sewn(faces, diagonal), o.thickness, diagonal);
     if (!tool) {
+      const std::vector<TopoDS_Shape> patch(faces.begin(), faces.end());
+      if (const auto curve = tightest_convex_curve(patch);
+          curve && o.thickness > kFoldingShare * curve->radius) {
+        throw InvalidInputError(
+            "split: the " + materials.at(m).name + " region cannot be thickened by " +
+            number(o.thickness) + ": under it, near (" + number(curve->where.X()) + ", " +
+            number(curve->where.Y()) + ", " + number(curve->where.Z()) +
+            "), the part curves with a radius of " + number(curve->radius) +
+            " (a fillet or a rounded edge), and a skin that thick folds there; a skin thinner "
+            "than " + number(curve->radius) + ", or a region that stays off that curve, can be");
+      }
       throw TopologyError("split: the " + materials.at(m).name + " region cannot be thickened by " +
                           number(o.thickness) +
                           " (the part is too curved or too thin under it there); a thinner skin, "

@@ -14,7 +14,10 @@
 
 #include "skin_tool.h"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepTools.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
@@ -29,6 +32,8 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -116,6 +121,34 @@ TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
 }
 
 }  // namespace
+
+std::optional<ConvexCurve> tightest_convex_curve(const std::vector<TopoDS_Shape>& faces) {
+  constexpr int kGrid = 6;  // points per parameter direction and face
+  std::optional<ConvexCurve> out;
+  for (const TopoDS_Shape& shape : faces) {
+    const TopoDS_Face& face = TopoDS::Face(shape);
+    const BRepAdaptor_Surface surface(face);
+    BRepLProp_SLProps props(surface, 2, 1e-9);
+    double u0, u1, v0, v1;
+    BRepTools::UVBounds(face, u0, u1, v0, v1);
+    const double outward = face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0;
+    for (int i = 0; i < kGrid; ++i) {
+      for (int j = 0; j < kGrid; ++j) {
+        props.SetParameters(u0 + (u1 - u0) * (i + 0.5) / kGrid, v0 + (v1 - v0) * (j + 0.5) / kGrid);
+        if (!props.IsCurvatureDefined()) continue;
+        // The centre of curvature lies at p + N / k; it is inside the part
+        // (the surface convex there) when N / k points against the outward
+        // normal, outward * N.
+        for (const double k : {props.MaxCurvature(), props.MinCurvature()}) {
+          if (std::abs(k) < 1e-12 || outward * k >= 0.0) continue;
+          const double radius = 1.0 / std::abs(k);
+          if (!out || radius < out->radius) out = ConvexCurve{radius, props.Value()};
+        }
+      }
+    }
+  }
+  return out;
+}
 
 std::optional<TopoDS_Shape> skin_tool(const TopoDS_Shape& patch, double thickness,
                                       double diagonal) {

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <TopoDS_Shape.hxx>
+#include <gp_Pnt.hxx>
 #include <optional>
+#include <vector>
 
 namespace shotpaint {
 
@@ -13,5 +15,15 @@ namespace shotpaint {
 // own: a route that fails leaves their tolerances as they were.
 std::optional<TopoDS_Shape> skin_tool(const TopoDS_Shape& patch, double thickness,
                                       double diagonal);
+
+// Where the faces (a solid's, oriented outward) curve most tightly outward:
+// the least radius of convex curvature over a grid of points on each face,
+// and a point there. An offset inward by that radius or more folds (a skin
+// thicker than a fillet's radius under it). Nothing when no face is convex.
+struct ConvexCurve {
+  double radius = 0.0;
+  gp_Pnt where;
+};
+std::optional<ConvexCurve> tightest_convex_curve(const std::vector<TopoDS_Shape>& faces);
 
 }  // namespace shotpaint

@@ -5,7 +5,12 @@
 #include <BRepAlgoAPI_Common.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
 #include <BRepCheck_Analyzer.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepFilletAPI_MakeFillet.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <TopExp.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <BRep_Tool.hxx>
 #include <ShapeAnalysis_ShapeTolerance.hxx>
 #include <TopExp_Explorer.hxx>
@@ -69,6 +74,35 @@ TEST(SkinTool, ASkinThickerThanThePatchIsWideIsStillASlab) {
   const std::optional<TopoDS_Shape> tool = skin_tool(e.Current(), 20.0, 17.3);
   ASSERT_TRUE(tool.has_value());
   EXPECT_NEAR(accurate_volume(*tool), 2000.0, 1e-6 * 2000.0);
+}
+
+std::vector<TopoDS_Shape> faces_of(const TopoDS_Shape& shape) {
+  std::vector<TopoDS_Shape> out;
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) out.push_back(e.Current());
+  return out;
+}
+
+TEST(TightestConvexCurve, IsAFilletsRadiusAndNeverAHolesOrAPlanes) {
+  // A cylinder's side curves outward with its radius; its ends not at all.
+  const auto cylinder = tightest_convex_curve(faces_of(BRepPrimAPI_MakeCylinder(5.0, 20.0).Shape()));
+  ASSERT_TRUE(cylinder.has_value());
+  EXPECT_NEAR(cylinder->radius, 5.0, 1e-9);
+  EXPECT_NEAR(std::hypot(cylinder->where.X(), cylinder->where.Y()), 5.0, 1e-9);
+  // A box with a round hole through it: the hole's wall curves inward.
+  const TopoDS_Shape box = BRepPrimAPI_MakeBox(20.0, 20.0, 10.0).Shape();
+  const TopoDS_Shape drilled =
+      BRepAlgoAPI_Cut(box, BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(10, 10, -1), gp::DZ()), 3.0, 12.0))
+          .Shape();
+  EXPECT_EQ(faces_of(drilled).size(), 7u);
+  EXPECT_FALSE(tightest_convex_curve(faces_of(drilled)).has_value());
+  // The same box with one edge filleted at 1.5: the fillet is the tightest.
+  BRepFilletAPI_MakeFillet fillet(box);
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(box, TopAbs_EDGE, edges);
+  fillet.Add(1.5, TopoDS::Edge(edges(1)));
+  const auto rounded = tightest_convex_curve(faces_of(fillet.Shape()));
+  ASSERT_TRUE(rounded.has_value());
+  EXPECT_NEAR(rounded->radius, 1.5, 1e-9);
 }
 
 }  // namespace
