@@ -6,6 +6,13 @@
 //   3. One simple slab per face, fused. Across a convex crease (the rim of a
 //      flat bottom) the slabs overlap and the fuse keeps one skin; across a
 //      concave one they leave a notch of at most the thickness along it.
+//   4. For a patch that is nearly flat (every normal within 25 degrees of
+//      the mean), the patch swept straight inward along its mean normal by
+//      the thickness: the skin is then t thick along that normal, at least
+//      cos 25 = 0.91 t along the surface's own (the thickness check
+//      reports it). The offsets fail on a crescent whose border meets a rim
+//      at a tangent (the screw's head: tolerance 5 at t = 0.4); a sweep
+//      has no offset corners to meet there.
 // Sound means a valid solid whose volume is near the patch's area times the
 // thickness and whose tolerances stay far below the thickness. The simple
 // offset across a crease gives a solid BRepCheck passes but whose vertices
@@ -22,9 +29,11 @@
 #include <BRepGProp.hxx>
 #include <BRepOffsetAPI_MakeThickSolid.hxx>
 #include <BRepOffset_MakeOffset.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <ShapeAnalysis_ShapeTolerance.hxx>
+#include <ShapeFix_Shape.hxx>
 #include <ShapeFix_ShapeTolerance.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -33,6 +42,7 @@
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -120,7 +130,70 @@ TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
   return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
 }
 
+// The patch's area-weighted mean normal (outward) and the largest angle
+// between it and the normal anywhere on a grid of points on its faces.
+std::pair<gp_Vec, double> mean_normal(const TopoDS_Shape& patch) {
+  constexpr int kGrid = 6;
+  std::vector<gp_Vec> normals;
+  gp_Vec sum(0.0, 0.0, 0.0);
+  for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    const BRepAdaptor_Surface surface(face);
+    BRepLProp_SLProps props(surface, 1, 1e-9);
+    double u0, u1, v0, v1;
+    BRepTools::UVBounds(face, u0, u1, v0, v1);
+    const double outward = face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0;
+    GProp_GProps area;
+    BRepGProp::SurfaceProperties(face, area);
+    for (int i = 0; i < kGrid; ++i) {
+      for (int j = 0; j < kGrid; ++j) {
+        props.SetParameters(u0 + (u1 - u0) * (i + 0.5) / kGrid, v0 + (v1 - v0) * (j + 0.5) / kGrid);
+        if (!props.IsNormalDefined()) continue;
+        const gp_Vec n = outward * gp_Vec(props.Normal());
+        normals.push_back(n);
+        sum += n * (area.Mass() / (kGrid * kGrid));
+      }
+    }
+  }
+  if (normals.empty() || sum.Magnitude() < 1e-12) return {gp_Vec(), M_PI};
+  sum.Normalize();
+  double widest = 0.0;
+  for (const gp_Vec& n : normals) widest = std::max(widest, n.Angle(sum));
+  return {sum, widest};
+}
+
+constexpr double kFlatEnough = 25.0 * M_PI / 180.0;
+
 }  // namespace
+
+TopoDS_Shape swept_slab(const TopoDS_Shape& patch, double thickness) {
+  const auto [normal, widest] = mean_normal(patch);
+  if (widest > kFlatEnough) return {};
+  std::vector<TopoDS_Shape> slabs;
+  for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
+    BRepPrimAPI_MakePrism prism(e.Current(), -thickness * normal);
+    if (!prism.IsDone()) return {};
+    TopoDS_Shape slab = prism.Shape();
+    if (!BRepCheck_Analyzer(slab).IsValid()) {
+      // Side walls through a border's tiny edges (a crescent's tips) come
+      // out with curves that do not agree; healed, the slab is sound.
+      ShapeFix_Shape fix(slab);
+      fix.Perform();
+      slab = fix.Shape();
+    }
+    slabs.push_back(slab);
+  }
+  if (slabs.size() == 1) return slabs.front();
+  TopTools_ListOfShape first, rest;
+  first.Append(slabs.front());
+  for (std::size_t i = 1; i < slabs.size(); ++i) rest.Append(slabs[i]);
+  BRepAlgoAPI_Fuse fuse;
+  fuse.SetArguments(first);
+  fuse.SetTools(rest);
+  Handle(Deadline) deadline = new Deadline();
+  fuse.Build(deadline->Start());
+  return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
+}
 
 std::optional<ConvexCurve> tightest_convex_curve(const std::vector<TopoDS_Shape>& faces) {
   constexpr int kGrid = 6;  // points per parameter direction and face
@@ -165,7 +238,8 @@ std::optional<TopoDS_Shape> skin_tool(const TopoDS_Shape& patch, double thicknes
   };
   if (auto t = attempt([&] { return simple_offset(patch, thickness); })) return t;
   if (auto t = attempt([&] { return joined_offset(patch, thickness, diagonal); })) return t;
-  return attempt([&] { return fused_slabs(patch, thickness); });
+  if (auto t = attempt([&] { return fused_slabs(patch, thickness); })) return t;
+  return attempt([&] { return swept_slab(patch, thickness); });
 }
 
 }  // namespace shotpaint

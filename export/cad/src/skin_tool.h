@@ -16,6 +16,12 @@ namespace shotpaint {
 std::optional<TopoDS_Shape> skin_tool(const TopoDS_Shape& patch, double thickness,
                                       double diagonal);
 
+// skin_tool's last route on its own: a nearly flat patch (every normal
+// within 25 degrees of the area-weighted mean) swept inward along its mean
+// normal by `thickness`, one prism per face, fused; null when the patch is
+// more curved than that or a prism fails.
+TopoDS_Shape swept_slab(const TopoDS_Shape& patch, double thickness);
+
 // Where the faces (a solid's, oriented outward) curve most tightly outward:
 // the least radius of convex curvature over a grid of points on each face,
 // and a point there. An offset inward by that radius or more folds (a skin

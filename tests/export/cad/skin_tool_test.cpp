@@ -105,5 +105,23 @@ TEST(TightestConvexCurve, IsAFilletsRadiusAndNeverAHolesOrAPlanes) {
   EXPECT_NEAR(rounded->radius, 1.5, 1e-9);
 }
 
+TEST(SweptSlab, AFlatPatchIsSweptInwardAlongItsNormalAndACurvedOneIsNot) {
+  const TopoDS_Shape box = BRepPrimAPI_MakeBox(10.0, 10.0, 10.0).Shape();
+  const TopoDS_Shape patch = top_and_front(box);  // two faces at right angles
+  EXPECT_TRUE(swept_slab(patch, 1.0).IsNull());
+  for (TopExp_Explorer e(box, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Shape slab = swept_slab(e.Current(), 0.5);
+    ASSERT_FALSE(slab.IsNull());
+    EXPECT_TRUE(BRepCheck_Analyzer(slab).IsValid());
+    EXPECT_NEAR(accurate_volume(slab), 50.0, 1e-9 * 50.0);
+    BRepAlgoAPI_Common inside(box, slab);  // inward: all of it inside the box
+    ASSERT_FALSE(inside.HasErrors());
+    EXPECT_NEAR(accurate_volume(inside.Shape()), 50.0, 1e-6 * 50.0);
+  }
+  // Half a cylinder's side turns its normal through 180 degrees.
+  EXPECT_TRUE(swept_slab(faces_of(BRepPrimAPI_MakeCylinder(5.0, 20.0, M_PI).Shape()).front(), 0.5)
+                  .IsNull());
+}
+
 }  // namespace
 }  // namespace shotpaint
