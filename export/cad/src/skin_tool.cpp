@@ -110,14 +110,10 @@ TopoDS_Shape joined_offset(const TopoDS_Shape& patch, double thickness, double d
   return joined.IsDone() ? joined.Shape() : TopoDS_Shape();
 }
 
-TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
-  std::vector<TopoDS_Shape> slabs;
-  for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
-    const TopoDS_Shape slab = simple_offset(e.Current(), thickness);
-    if (slab.IsNull()) return {};
-    slabs.push_back(slab);
-  }
-  if (slabs.size() < 2) return {};  // one face: the simple offset was it
+// The slabs fused into one solid, under a Deadline; null when the fuse
+// fails. One slab is itself.
+TopoDS_Shape fused(const std::vector<TopoDS_Shape>& slabs) {
+  if (slabs.size() == 1) return slabs.front();
   TopTools_ListOfShape first, rest;
   first.Append(slabs.front());
   for (std::size_t i = 1; i < slabs.size(); ++i) rest.Append(slabs[i]);
@@ -128,6 +124,17 @@ TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
   Handle(Deadline) deadline = new Deadline();
   fuse.Build(deadline->Start());
   return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
+}
+
+TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
+  std::vector<TopoDS_Shape> slabs;
+  for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Shape slab = simple_offset(e.Current(), thickness);
+    if (slab.IsNull()) return {};
+    slabs.push_back(slab);
+  }
+  if (slabs.size() < 2) return {};  // one face: the simple offset was it
+  return fused(slabs);
 }
 
 // The patch's area-weighted mean normal (outward) and the largest angle
@@ -183,16 +190,7 @@ TopoDS_Shape swept_slab(const TopoDS_Shape& patch, double thickness) {
     }
     slabs.push_back(slab);
   }
-  if (slabs.size() == 1) return slabs.front();
-  TopTools_ListOfShape first, rest;
-  first.Append(slabs.front());
-  for (std::size_t i = 1; i < slabs.size(); ++i) rest.Append(slabs[i]);
-  BRepAlgoAPI_Fuse fuse;
-  fuse.SetArguments(first);
-  fuse.SetTools(rest);
-  Handle(Deadline) deadline = new Deadline();
-  fuse.Build(deadline->Start());
-  return fuse.HasErrors() ? TopoDS_Shape() : fuse.Shape();
+  return fused(slabs);
 }
 
 std::optional<ConvexCurve> tightest_convex_curve(const std::vector<TopoDS_Shape>& faces) {
