@@ -160,6 +160,30 @@ class SplitCliTest(unittest.TestCase):
         self.assertIn(".3mf", r.stderr)
         self.assertFalse(os.path.exists(self.out("mesh.step")))
 
+    def test_a_mesh_end_is_cut_off_along_the_surface_spanning_its_border(self):
+        # The box mesh's end (x = 80) under a dab wider than it: the border
+        # wraps round the four sides, so auto spans it (and says so).
+        mesh, out, report = self.out("end.stl"), self.out("end.3mf"), self.out("end.json")
+        write_binary_stl(mesh, box_triangles((0, 0, 0), BOX))
+        strokes = self.out("end.jsonl")
+        write_strokes(strokes, [{"stroke": 0, "t": 0.0, "p": [80.0, 20.0, 10.0], "r": 30.0,
+                                 "m": 1}])
+        for surface in ("span", "auto"):
+            r = run("split", mesh, "--strokes", strokes, "--mode", "cut", "--surface", surface,
+                    "-o", out, "--report", report)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(report) as f:
+                rep = json.load(f)
+            self.assertEqual([b["name"] for b in rep["bodies"]], ["substrate", "Paint 1 (cut)"])
+            for b in rep["bodies"]:
+                self.assertTrue(b["valid"] and b["closed"], b)
+            self.assertLessEqual(rep["volume_sum_error"], 1e-9)
+            end = rep["bodies"][1]["volume"]
+            self.assertGreater(end, BOX[1] * BOX[2] * (80 - 62))
+            self.assertLess(end, BOX[1] * BOX[2] * (80 - 49))
+        self.assertTrue(any("spanning each region's border instead" in s["step"]
+                            for s in rep["steps"]), rep["steps"])
+
     def expect_refused(self, args, words):
         target = self.out("refused.step")
         if "-o" not in args:

@@ -395,6 +395,9 @@ class TestResults(Case):
         self.assertIn("TPE grip", bodies[1].Label)
         report = json.loads(obj.SplitReport)
         self.assertLess(report["volume_sum_error"], 1e-9)
+        # FreeCAD's own Shape.Volume agrees with the report, body by body.
+        for volume, measured in zip(volumes, report["bodies"]):
+            self.assertAlmostEqual(volume, measured["volume"], delta=1e-6 * measured["volume"])
         step = os.path.join(self.folder, "bodies.step")
         self.assertEqual(results.export_bodies(obj, step), [step])
         import Import
@@ -427,12 +430,15 @@ class TestResults(Case):
         bodies = results.split(obj, mode="cut", direction=(0, 0, 1))
         self.assertGreaterEqual(len(bodies), 2)
         self.assertTrue(all(b.Shape.isValid() and len(b.Shape.Solids) == 1 for b in bodies))
-        # The split's own check integrates accurately; FreeCAD's Shape.Volume
-        # is a quick rule, off by up to ~1e-4 on the cut's B-spline walls
-        # (6.2e-5 here, docs/molding_split.md).
-        self.assertLess(json.loads(obj.SplitReport)["volume_sum_error"], 1e-6)
+        # The bodies' faces are cut where FreeCAD's quick rule needs it, so its
+        # Shape.Volume agrees with the report body by body (docs/molding_split.md).
+        report = json.loads(obj.SplitReport)
+        self.assertLess(report["volume_sum_error"], 1e-6)
+        for body, measured in zip(bodies, report["bodies"]):
+            self.assertAlmostEqual(body.Shape.Volume, measured["volume"],
+                                   delta=1e-6 * measured["volume"])
         total = sum(b.Shape.Volume for b in bodies)
-        self.assertAlmostEqual(total / (80 * 40 * 20), 1.0, delta=2e-4)
+        self.assertAlmostEqual(total / (80 * 40 * 20), 1.0, delta=1e-6)
         self.assertEqual(obj.SplitMode, "cut")
         again = results.split(obj)  # the stored settings, replacing the bodies
         self.assertEqual(len(obj.BodyGroup.Group), len(again))

@@ -224,6 +224,13 @@ gp_Pnt middle_of(const TopoDS_Shape& shape) {
 }
 }  // namespace
 
+bool shells_closed(const TopoDS_Shape& shape) {
+  for (TopExp_Explorer e(shape, TopAbs_SHELL); e.More(); e.Next()) {
+    if (!BRep_Tool::IsClosed(e.Current())) return false;
+  }
+  return true;
+}
+
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape) {
   TopTools_IndexedMapOfShape map;
   TopExp::MapShapes(shape, TopAbs_SOLID, map);
@@ -356,10 +363,7 @@ SplitReport check_bodies_about(const BrepPart& bodies, double input_volume, cons
       b.material_id = info.material->id;
     }
     b.valid = BRepCheck_Analyzer(solid).IsValid();
-    b.closed = true;
-    for (TopExp_Explorer e(solid, TopAbs_SHELL); e.More(); e.Next()) {
-      b.closed = b.closed && BRep_Tool::IsClosed(e.Current());
-    }
+    b.closed = shells_closed(solid);
     b.volume = volume_about(solid, origin, known);
     sum += b.volume;
     report.bodies.push_back(b);

@@ -33,11 +33,15 @@ struct ThicknessSamples {
 ThicknessSamples skin_thickness(const TopoDS_Shape& skin, const std::vector<TopoDS_Shape>& patch,
                                 double thickness);
 
+// Every shell of the shape closed (no free edges).
+bool shells_closed(const TopoDS_Shape& shape);
+
 // The solids of a shape, in map order.
 std::vector<TopoDS_Shape> solids_of(const TopoDS_Shape& shape);
 
 // OCCT's plain Gauss rule (FreeCAD's Shape.Volume, BRepGProp::VolumeProperties):
-// fast, ~1e-3 on spline faces of many spans; its faces measured in parallel.
+// fast, but off by up to 13 % on spline faces of many spans (measurable_faces.h);
+// its faces measured in parallel.
 double volume_of(const TopoDS_Shape& shape);
 // Face by face Gauss-Kronrod to 1e-9 of each face's share: exact on analytic
 // faces, ~1e-10 on spline ones. 0 for a shape without faces.

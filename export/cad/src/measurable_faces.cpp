@@ -3,14 +3,12 @@
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_Copy.hxx>
 #include <BRepCheck_Analyzer.hxx>
-#include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <ShapeFix_Face.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <ShapeFix_Wireframe.hxx>
 #include <ShapeUpgrade_ShapeDivideContinuity.hxx>
 #include <Standard_Failure.hxx>
-#include <TopExp_Explorer.hxx>
 #include <cmath>
 
 #include "body_checks.h"
@@ -22,13 +20,6 @@ namespace {
 // next to a vertex, are merged into their neighbours: a STEP reader drops
 // edges below the file's precision and would change the face with them.
 constexpr double kShortestEdge = 1e-6;
-
-bool closed(const TopoDS_Shape& shape) {
-  for (TopExp_Explorer e(shape, TopAbs_SHELL); e.More(); e.Next()) {
-    if (!BRep_Tool::IsClosed(e.Current())) return false;
-  }
-  return true;
-}
 
 double size_of(const TopoDS_Shape& shape) {
   Bnd_Box box;
@@ -65,7 +56,7 @@ TopoDS_Shape with_measurable_faces(const TopoDS_Shape& body, double exact, doubl
     fix.Perform();
     const TopoDS_Shape cut = fix.Shape();
     if (!BRepCheck_Analyzer(cut, Standard_True, /*theIsParallel=*/Standard_True).IsValid() ||
-        !closed(cut)) {
+        !shells_closed(cut)) {
       return body;
     }
     if (std::abs(volume_of(cut) - exact) >= before) return body;

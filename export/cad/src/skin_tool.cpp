@@ -139,28 +139,42 @@ TopoDS_Shape fused_slabs(const TopoDS_Shape& patch, double thickness) {
 
 // The patch's area-weighted mean normal (outward) and the largest angle
 // between it and the normal anywhere on a grid of points on its faces.
+// Points per parameter direction and face where the patch's normals and
+// curvatures are sampled.
+constexpr int kGrid = 6;
+
+// Calls visit(props, outward) at kGrid x kGrid points spread over the face's
+// parameter box, with the surface's properties to derivative `order`;
+// outward is -1 where the face is reversed (its outward normal is then the
+// surface's own reversed).
+template <class Visit>
+void at_grid_points(const TopoDS_Face& face, int order, Visit visit) {
+  const BRepAdaptor_Surface surface(face);
+  BRepLProp_SLProps props(surface, order, 1e-9);
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  const double outward = face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      props.SetParameters(u0 + (u1 - u0) * (i + 0.5) / kGrid, v0 + (v1 - v0) * (j + 0.5) / kGrid);
+      visit(props, outward);
+    }
+  }
+}
+
 std::pair<gp_Vec, double> mean_normal(const TopoDS_Shape& patch) {
-  constexpr int kGrid = 6;
   std::vector<gp_Vec> normals;
   gp_Vec sum(0.0, 0.0, 0.0);
   for (TopExp_Explorer e(patch, TopAbs_FACE); e.More(); e.Next()) {
     const TopoDS_Face& face = TopoDS::Face(e.Current());
-    const BRepAdaptor_Surface surface(face);
-    BRepLProp_SLProps props(surface, 1, 1e-9);
-    double u0, u1, v0, v1;
-    BRepTools::UVBounds(face, u0, u1, v0, v1);
-    const double outward = face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0;
     GProp_GProps area;
     BRepGProp::SurfaceProperties(face, area);
-    for (int i = 0; i < kGrid; ++i) {
-      for (int j = 0; j < kGrid; ++j) {
-        props.SetParameters(u0 + (u1 - u0) * (i + 0.5) / kGrid, v0 + (v1 - v0) * (j + 0.5) / kGrid);
-        if (!props.IsNormalDefined()) continue;
-        const gp_Vec n = outward * gp_Vec(props.Normal());
-        normals.push_back(n);
-        sum += n * (area.Mass() / (kGrid * kGrid));
-      }
-    }
+    at_grid_points(face, 1, [&](BRepLProp_SLProps& props, double outward) {
+      if (!props.IsNormalDefined()) return;
+      const gp_Vec n = outward * gp_Vec(props.Normal());
+      normals.push_back(n);
+      sum += n * (area.Mass() / (kGrid * kGrid));
+    });
   }
   if (normals.empty() || sum.Magnitude() < 1e-12) return {gp_Vec(), M_PI};
   sum.Normalize();
@@ -194,29 +208,19 @@ TopoDS_Shape swept_slab(const TopoDS_Shape& patch, double thickness) {
 }
 
 std::optional<ConvexCurve> tightest_convex_curve(const std::vector<TopoDS_Shape>& faces) {
-  constexpr int kGrid = 6;  // points per parameter direction and face
   std::optional<ConvexCurve> out;
   for (const TopoDS_Shape& shape : faces) {
-    const TopoDS_Face& face = TopoDS::Face(shape);
-    const BRepAdaptor_Surface surface(face);
-    BRepLProp_SLProps props(surface, 2, 1e-9);
-    double u0, u1, v0, v1;
-    BRepTools::UVBounds(face, u0, u1, v0, v1);
-    const double outward = face.Orientation() == TopAbs_REVERSED ? -1.0 : 1.0;
-    for (int i = 0; i < kGrid; ++i) {
-      for (int j = 0; j < kGrid; ++j) {
-        props.SetParameters(u0 + (u1 - u0) * (i + 0.5) / kGrid, v0 + (v1 - v0) * (j + 0.5) / kGrid);
-        if (!props.IsCurvatureDefined()) continue;
-        // The centre of curvature lies at p + N / k; it is inside the part
-        // (the surface convex there) when N / k points against the outward
-        // normal, outward * N.
-        for (const double k : {props.MaxCurvature(), props.MinCurvature()}) {
-          if (std::abs(k) < 1e-12 || outward * k >= 0.0) continue;
-          const double radius = 1.0 / std::abs(k);
-          if (!out || radius < out->radius) out = ConvexCurve{radius, props.Value()};
-        }
+    at_grid_points(TopoDS::Face(shape), 2, [&](BRepLProp_SLProps& props, double outward) {
+      if (!props.IsCurvatureDefined()) return;
+      // The centre of curvature lies at p + N / k; it is inside the part
+      // (the surface convex there) when N / k points against the outward
+      // normal, outward * N.
+      for (const double k : {props.MaxCurvature(), props.MinCurvature()}) {
+        if (std::abs(k) < 1e-12 || outward * k >= 0.0) continue;
+        const double radius = 1.0 / std::abs(k);
+        if (!out || radius < out->radius) out = ConvexCurve{radius, props.Value()};
       }
-    }
+    });
   }
   return out;
 }

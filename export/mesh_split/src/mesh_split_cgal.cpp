@@ -22,6 +22,7 @@
 #include "shotpaint/geometry/paint/triangle_bvh.h"
 #include "skin_tool.h"
 #include "span_bodies.h"
+#include "split_text.h"
 #include "sweep_tube.h"
 
 namespace shotpaint {
@@ -46,23 +47,12 @@ constexpr double kEmptyFraction = 1e-9;
 // Edges shorter than this fraction of the part's diagonal are rounding noise.
 constexpr double kNeedleFraction = 1e-10;
 // A painted triangle lies on its body when its middle is this fraction of
-// the part's diagonal from it; a cut may leave this share of the area along
-// a region's border
-// elsewhere before the cut counts as wrong.
+// the part's diagonal from it; a sweep may leave this share of a region's
+// surface facing it elsewhere before the cut counts as wrong.
 constexpr double kOnSurfaceFraction = 1e-6;
 constexpr double kStrayShare = 0.25;
 // A triangle faces along a sweep when the cosine to it is above this.
 constexpr double kFacingCosine = 0.1;
-
-std::string number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
-std::string text(const Vec3& p) {
-  return "(" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + ")";
-}
 
 Vec3 to_vec3(const Point& p) {
   return {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
@@ -444,16 +434,15 @@ void split_cuts(const std::vector<CutRegion>& regions, const std::vector<SmoothB
   }
 }
 
-struct Unfaired {};  // a faired span crossed the part's surface: try it unfaired
-
 // Cut by spanning surfaces: the bodies come assembled (span_bodies.h); here
 // each is checked to be a closed surface free of self-intersections, which
-// says whether every spanning surface stays inside the part.
+// says whether every spanning surface stays inside the part. Faired spans
+// first; where one crosses the part's surface, all of them unfaired.
 void split_spans(const TriangleMesh& part, const LeafMesh& painted, const MaterialTable& materials,
-                 SplitState& state, bool fair = true) {
-  const SpannedBodies spanned =
-      split_by_spanning_surfaces(part, painted.materials, materials, fair);
-  auto checked = [&](const TriangleMesh& plain, const std::string& what) {
+                 SplitState& state) {
+  // The closed mesh of a body, or where it crosses itself.
+  auto checked = [&](const TriangleMesh& plain, const std::string& what,
+                     Mesh& mesh) -> std::optional<Vec3> {
     // Measured first on the plain triangles: a region lying flat and its
     // span may share whole triangles, which no halfedge mesh holds.
     double six = 0.0;
@@ -464,29 +453,40 @@ void split_spans(const TriangleMesh& part, const LeafMesh& painted, const Materi
                               " cuts nothing off (the region lies flat, its own spanning "
                               "surface); sweep it (--surface sweep) or use skin mode");
     }
-    Mesh mesh;
     if (const auto bad = to_cgal(plain, mesh); bad || !CGAL::is_closed(mesh)) {
       throw TopologyError("the surfaces spanning the regions' borders do not close " + what +
                           (bad ? " (near " + text(plain.positions[plain.triangles[*bad][0]]) + ")"
                                : std::string()));
     }
-    if (const auto at = self_intersection(mesh)) {
-      if (fair) throw Unfaired{};
+    return self_intersection(mesh);
+  };
+  for (const bool fair : {true, false}) {
+    const SpannedBodies spanned =
+        split_by_spanning_surfaces(part, painted.materials, materials, fair);
+    std::map<Material, Mesh> bodies;
+    Mesh substrate;
+    std::string what;
+    std::optional<Vec3> crossing;
+    for (const auto& [m, plain] : spanned.bodies) {
+      what = "the " + materials.at(m).name + " region";
+      crossing = checked(plain, what, bodies[m]);
+      if (crossing) break;
+    }
+    if (!crossing) {
+      what = "the substrate";
+      crossing = checked(spanned.substrate, what, substrate);
+    }
+    if (!crossing) {
+      state.bodies = std::move(bodies);
+      state.remaining = std::move(substrate);
+      return;
+    }
+    if (!fair) {
       throw TopologyError("the surface spanning the border of " + what +
-                          " crosses the part's surface near " + text(*at) +
+                          " crosses the part's surface near " + text(*crossing) +
                           " (the border winds too far from one smooth surface, or the part is "
                           "thin there); sweep it (--surface sweep) or use skin mode");
     }
-    return mesh;
-  };
-  try {
-    for (const auto& [m, plain] : spanned.bodies)
-      state.bodies[m] = checked(plain, "the " + materials.at(m).name + " region");
-    state.remaining = checked(spanned.substrate, "the substrate");
-  } catch (const Unfaired&) {
-    // The faired patches crossed the surface: the same without fairing.
-    state.bodies.clear();
-    split_spans(part, painted, materials, state, false);
   }
 }
 

@@ -1,6 +1,5 @@
 #include "span_bodies.h"
 
-#include <sstream>
 #include <string>
 #include <unordered_map>
 
@@ -8,15 +7,10 @@
 #include "shotpaint/geometry/errors.h"
 #include "skin_tool.h"
 #include "span_patch.h"
+#include "split_text.h"
 
 namespace shotpaint {
 namespace {
-
-std::string text(const Vec3& p) {
-  std::ostringstream out;
-  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-  return out.str();
-}
 
 // A mesh of the triangles given, over `positions`, keeping only the vertices
 // they use.

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string_view>
+#include <vector>
 
 #include "shotpaint/geometry/errors.h"
 
@@ -21,6 +24,23 @@ std::string vector_text(const Vec3& v) {
   return "(" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + ")";
 }
 
+// The names of all the values of an option, in order.
+template <class E, std::size_t N>
+std::vector<std::string> names_of(const E (&all)[N], std::string (*name)(E)) {
+  std::vector<std::string> names;
+  for (E e : all) names.push_back(name(e));
+  return names;
+}
+
+// The value of an option named `text`, if one is.
+template <class E, std::size_t N>
+std::optional<E> value_named(const E (&all)[N], std::string (*name)(E), std::string_view text) {
+  for (E e : all) {
+    if (text == name(e)) return e;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::string split_mode_name(SplitMode mode) {
@@ -33,16 +53,10 @@ std::string split_mode_name(SplitMode mode) {
   throw InvalidInputError("unknown split mode " + std::to_string(static_cast<int>(mode)));
 }
 
-std::vector<std::string> split_mode_names() {
-  std::vector<std::string> names;
-  for (SplitMode m : kModes) names.push_back(split_mode_name(m));
-  return names;
-}
+std::vector<std::string> split_mode_names() { return names_of(kModes, split_mode_name); }
 
 SplitMode parse_split_mode(std::string_view text, const std::string& what) {
-  for (SplitMode m : kModes) {
-    if (text == split_mode_name(m)) return m;
-  }
+  if (const auto m = value_named(kModes, split_mode_name, text)) return *m;
   throw InvalidInputError(what + ": \"" + std::string(text) + "\" is neither skin nor cut");
 }
 
@@ -58,18 +72,12 @@ std::string cut_surface_name(CutSurface surface) {
   throw InvalidInputError("unknown cut surface " + std::to_string(static_cast<int>(surface)));
 }
 
-std::vector<std::string> cut_surface_names() {
-  std::vector<std::string> names;
-  for (CutSurface s : kSurfaces) names.push_back(cut_surface_name(s));
-  return names;
-}
+std::vector<std::string> cut_surface_names() { return names_of(kSurfaces, cut_surface_name); }
 
 CutSurface parse_cut_surface(std::string_view text, const std::string& what) {
+  if (const auto s = value_named(kSurfaces, cut_surface_name, text)) return *s;
   std::string all;
-  for (CutSurface s : kSurfaces) {
-    if (text == cut_surface_name(s)) return s;
-    all += (all.empty() ? "" : ", ") + cut_surface_name(s);
-  }
+  for (const std::string& name : cut_surface_names()) all += (all.empty() ? "" : ", ") + name;
   throw InvalidInputError(what + ": \"" + std::string(text) + "\" is not one of " + all);
 }
 

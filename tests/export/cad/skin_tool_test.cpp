@@ -119,8 +119,8 @@ TEST(SweptSlab, AFlatPatchIsSweptInwardAlongItsNormalAndACurvedOneIsNot) {
     EXPECT_NEAR(accurate_volume(inside.Shape()), 50.0, 1e-6 * 50.0);
   }
   // Half a cylinder's side turns its normal through 180 degrees.
-  EXPECT_TRUE(swept_slab(faces_of(BRepPrimAPI_MakeCylinder(5.0, 20.0, M_PI).Shape()).front(), 0.5)
-                  .IsNull());
+  BRepPrimAPI_MakeCylinder half(5.0, 20.0, M_PI);
+  EXPECT_TRUE(swept_slab(half.Cylinder().LateralFace(), 0.5).IsNull());
 }
 
 }  // namespace
